@@ -1,0 +1,68 @@
+"""The Engine protocol (design.md, "Interfaces").
+
+An engine is built from a :class:`refmodel.robot.Robot` and evaluates quantities at one
+configuration (arrays of shape (n,)). A method an engine cannot provide raises
+``NotImplementedError`` and reports show "not available". Conventions: J = [J_P; J_O]
+of the end-effector origin in base axes; wrench gamma_e = [f_e; mu_e] exerted by the
+end-effector on the environment, base axes, moment about p_e.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from refmodel.robot import Robot
+
+
+@runtime_checkable
+class Engine(Protocol):
+    """What every engine adapter provides (shapes for a robot with n joints)."""
+
+    name: str
+    robot: Robot
+
+    def fk(self, q: np.ndarray) -> np.ndarray:
+        """End-effector pose T_e^b, (4, 4)."""
+        ...
+
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """Geometric Jacobian [J_P; J_O] in base axes, (6, n)."""
+        ...
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """Inertia matrix B(q), (n, n)."""
+        ...
+
+    def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """C(q, qd) qd + g(q), (n,)."""
+        ...
+
+    def gravity(self, q: np.ndarray) -> np.ndarray:
+        """g(q) = (dU/dq)^T, (n,)."""
+        ...
+
+    def coriolis_matrix(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Christoffel C(q, qd), (n, n)."""
+        ...
+
+    def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+        """tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g, (n,)."""
+        ...
+
+    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """qdd = B^-1 (tau - tau'), (n,)."""
+        ...
+
+    def static_torque(self, q: np.ndarray, wrench: np.ndarray) -> np.ndarray:
+        """tau = J^T gamma_e (plus nothing else), (n,)."""
+        ...
+
+    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float:
+        """T = 1/2 qd^T B qd."""
+        ...
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """U(q) = -sum m g0^T p_c."""
+        ...

@@ -1,0 +1,58 @@
+"""Registry of engines by name, filled by guarded imports; "module:attribute" plugs in a
+third-party engine class (or factory) taking a :class:`refmodel.robot.Robot`."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from collections.abc import Callable
+
+from refmodel.errors import EngineNotAvailable, RobocheckError
+from refmodel.robot import Robot
+
+#: name -> (module, class, pip extra to install, Python package it needs)
+BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
+    "refmodel": ("adapters.refmodel_", "RefmodelEngine", None, None),
+}
+
+
+class UnknownEngine(RobocheckError, ValueError):
+    """An engine name that is neither built in nor of the form module:attribute."""
+
+
+def available_engines() -> list[str]:
+    """Built-in engines whose Python package can be imported here."""
+    out = []
+    for name, (_, _, _, pkg) in BUILTIN.items():
+        if pkg is None or importlib.util.find_spec(pkg) is not None:
+            out.append(name)
+    return out
+
+
+def engine_factory(spec: str) -> Callable[[Robot], object]:
+    """The class (or factory) behind an engine name or a "module:attribute" string."""
+    if spec in BUILTIN:
+        module, attr, extra, pkg = BUILTIN[spec]
+        if pkg is not None and importlib.util.find_spec(pkg) is None:
+            raise EngineNotAvailable(
+                f"engine {spec!r} needs the Python package {pkg!r}: pip install 'robocheck[{extra}]'"
+            )
+    elif ":" in spec:
+        module, attr = spec.split(":", 1)
+    else:
+        raise UnknownEngine(
+            f"engine: unknown engine {spec!r} (built in: {', '.join(BUILTIN)}; or give module:attribute)"
+        )
+    try:
+        mod = importlib.import_module(module)
+    except ImportError as e:
+        raise UnknownEngine(f"engine: cannot import module {module!r} of {spec!r}: {e}") from e
+    try:
+        return getattr(mod, attr)  # type: ignore[no-any-return]
+    except AttributeError as e:
+        raise UnknownEngine(f"engine: module {module!r} has no attribute {attr!r}") from e
+
+
+def make_engine(spec: str, robot: Robot) -> object:
+    """Build the engine ``spec`` for ``robot``."""
+    return engine_factory(spec)(robot)

@@ -1,0 +1,32 @@
+"""One entry point for robot files: TOML (DH/MDH tables) or URDF, chosen by suffix."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from refmodel.errors import RobotFileError
+from refmodel.robot import Robot
+
+
+def load_robot(path: str | Path, *, allow_massless: bool = False, ee_link: str | None = None) -> Robot:
+    """Load a robot file: ``.toml`` (robocheck format) or ``.urdf`` (serial chain).
+
+    URDF links without inertial data are accepted with zero mass and reported in
+    ``Robot.notes`` (design.md); TOML files need ``kinematics_only = true`` or
+    ``allow_massless`` for that.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if not path.is_file():
+        raise RobotFileError(str(path), "file", "no such file")
+    if suffix == ".toml":
+        if ee_link is not None:
+            raise RobotFileError(str(path), "ee_link", "only URDF files name an end-effector link")
+        from refmodel.robot_toml import load_robot_toml
+
+        return load_robot_toml(path, allow_massless=allow_massless)
+    if suffix == ".urdf":
+        from refmodel.urdf import load_urdf
+
+        return load_urdf(path, ee_link=ee_link)
+    raise RobotFileError(str(path), "file", f"unknown robot file type {suffix!r} (expected .toml or .urdf)")

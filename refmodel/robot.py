@@ -1,0 +1,225 @@
+"""The one description of a serial chain that every part of robocheck shares.
+
+Internally a robot is a chain of joints, each a constant placement followed by a motion
+about/along its local z axis (design.md, "Conventions"). For body j (the link moved by
+joint j) and its parent body j-1 (body 0 is the world/base frame b)::
+
+    X_b,j(q) = X_b,j-1(q) @ joint_j.placement @ Jz(q_j)
+
+with Jz = Rz (revolute) or Tz (prismatic). Standard DH maps onto it because Rz and Tz
+commute: A_i(q) = Jz(q_i) B_i with B_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i), so joint
+i's frame is DH frame i-1, ``joints[0].placement`` is the base T_0^b,
+``joints[i].placement`` is B_i, link i's inertia (given in DH frame i) hangs on body i
+through ``links[i-1].frame = B_i`` and the end-effector is ``ee = B_n @ T_e^n`` on body n.
+Modified DH (Craig) gives placement_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)
+and link frames equal to the bodies. URDF joints (origin xyz/rpy, axis) map onto the
+same chain (see :mod:`refmodel.urdf`).
+
+The joint variable adds to the DH parameter: theta_i = theta + q_i (revolute) or
+d_i = d + q_i (prismatic).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from refmodel.transforms import dh_transform, mdh_transform, xyz_rpy
+
+JointKind = Literal["revolute", "prismatic"]
+Convention = Literal["dh", "mdh", "urdf"]
+
+
+@dataclass(frozen=True)
+class Rotor:
+    """Motor of joint i, mounted on link i-1 at joint i, spinning about z_{i-1}.
+
+    ``inertia`` is I_m (kg m^2, about the spin axis), ``gear_ratio`` is k_r (rotor angle
+    = k_r q_i), ``mass`` is m_m (kg) added to link i-1 at p_{i-1} (Siciliano 7.1.2).
+    """
+
+    inertia: float
+    gear_ratio: float
+    mass: float = 0.0
+
+
+@dataclass(frozen=True)
+class Inertial:
+    """Rigid-body inertial data of one link.
+
+    ``mass`` in kg, ``com`` (3,) centre of mass in the link frame (m), ``inertia`` (3, 3)
+    tensor about the centre of mass in the axes of the link frame (kg m^2).
+    """
+
+    mass: float
+    com: np.ndarray
+    inertia: np.ndarray
+
+    @staticmethod
+    def zero() -> Inertial:
+        return Inertial(0.0, np.zeros(3), np.zeros((3, 3)))
+
+
+@dataclass(frozen=True)
+class Joint:
+    """One joint: constant placement in the parent body, then motion along/about local z."""
+
+    name: str
+    kind: JointKind
+    placement: np.ndarray  # (4, 4) joint frame in the parent body frame
+    limits: tuple[float, float] | None = None
+    viscous_friction: float = 0.0
+    coulomb_friction: float = 0.0
+    rotor: Rotor | None = None
+
+
+@dataclass(frozen=True)
+class Link:
+    """The body moved by a joint: its frame in that body, and its inertial data."""
+
+    name: str
+    frame: np.ndarray  # (4, 4) link frame i in the body frame of joint i
+    inertial: Inertial
+    has_inertial: bool = True  # False: URDF link without <inertial> (mass set to zero)
+
+
+@dataclass(frozen=True)
+class DHRow:
+    """One row of a DH table as written in a robot file (kept for exact write-back)."""
+
+    joint: JointKind
+    a: float
+    alpha: float
+    d: float
+    theta: float
+
+
+@dataclass(frozen=True)
+class Robot:
+    """A serial manipulator: joints, links, gravity and end-effector placement.
+
+    ``gravity`` is the gravitational acceleration g0 in base axes (m/s^2), ``ee`` the
+    end-effector frame in the body of the last joint. ``dh`` keeps the table of a DH/MDH
+    file, ``base``/``tool`` the file's base and tool transforms, ``extras`` any
+    per-link raw data needed to write the file back exactly.
+    """
+
+    name: str
+    joints: tuple[Joint, ...]
+    links: tuple[Link, ...]
+    gravity: np.ndarray
+    ee: np.ndarray
+    source: str = ""
+    convention: Convention = "dh"
+    dh: tuple[DHRow, ...] | None = None
+    base: np.ndarray = field(default_factory=lambda: np.eye(4))
+    tool: np.ndarray = field(default_factory=lambda: np.eye(4))
+    base_xyz_rpy: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    tool_xyz_rpy: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+    notes: tuple[str, ...] = ()
+    kinematics_only: bool = False
+
+    @property
+    def n(self) -> int:
+        """Number of joints (degrees of freedom)."""
+        return len(self.joints)
+
+    @property
+    def kinds(self) -> tuple[JointKind, ...]:
+        return tuple(j.kind for j in self.joints)
+
+    @property
+    def is_revolute(self) -> np.ndarray:
+        """Boolean mask (n,): True for revolute joints (1 - sigma_i in De Luca's notation)."""
+        return np.array([k == "revolute" for k in self.kinds])
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower joint limits (n,), -inf where none."""
+        return np.array([j.limits[0] if j.limits else -np.inf for j in self.joints])
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper joint limits (n,), +inf where none."""
+        return np.array([j.limits[1] if j.limits else np.inf for j in self.joints])
+
+
+def link_transform(convention: str, row: DHRow) -> np.ndarray:
+    """Constant part of a DH row: B_i (standard) or the MDH placement (Craig)."""
+    f = dh_transform if convention == "dh" else mdh_transform
+    return f(row.a, row.alpha, row.d, row.theta)
+
+
+@dataclass(frozen=True)
+class LinkSpec:
+    """Everything a robot file says about one link besides its DH row."""
+
+    name: str
+    inertial: Inertial
+    limits: tuple[float, float] | None = None
+    viscous_friction: float = 0.0
+    coulomb_friction: float = 0.0
+    rotor: Rotor | None = None
+
+
+def robot_from_dh(
+    name: str,
+    rows: list[DHRow] | tuple[DHRow, ...],
+    specs: list[LinkSpec] | tuple[LinkSpec, ...],
+    *,
+    convention: Literal["dh", "mdh"] = "dh",
+    gravity: tuple[float, float, float] | np.ndarray = (0.0, 0.0, -9.81),
+    base: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+    tool: tuple[tuple[float, ...], tuple[float, ...]] | None = None,
+    source: str = "",
+    kinematics_only: bool = False,
+) -> Robot:
+    """Build the internal chain from a DH (or MDH) table (see the module docstring).
+
+    ``base`` and ``tool`` are ``(xyz, rpy)`` pairs: T_0^b and T_e^n of the seed.
+    """
+    if len(rows) != len(specs):
+        raise ValueError("rows and specs must have the same length")
+    T_base = xyz_rpy(*base) if base else np.eye(4)
+    T_tool = xyz_rpy(*tool) if tool else np.eye(4)
+    Bs = [link_transform(convention, r) for r in rows]
+    joints, links = [], []
+    for i, (row, spec) in enumerate(zip(rows, specs)):
+        if convention == "dh":
+            placement = T_base if i == 0 else Bs[i - 1]
+            frame = Bs[i]
+        else:
+            placement = (T_base @ Bs[i]) if i == 0 else Bs[i]
+            frame = np.eye(4)
+        joints.append(
+            Joint(
+                name=f"joint{i + 1}",
+                kind=row.joint,
+                placement=placement,
+                limits=spec.limits,
+                viscous_friction=spec.viscous_friction,
+                coulomb_friction=spec.coulomb_friction,
+                rotor=spec.rotor,
+            )
+        )
+        links.append(Link(name=spec.name, frame=frame, inertial=spec.inertial))
+    if not rows:
+        raise ValueError("a robot needs at least one joint")
+    ee = (Bs[-1] if convention == "dh" else np.eye(4)) @ T_tool
+    return Robot(
+        name=name,
+        joints=tuple(joints),
+        links=tuple(links),
+        gravity=np.asarray(gravity, dtype=float),
+        ee=ee,
+        source=source,
+        convention=convention,
+        dh=tuple(rows),
+        base=T_base,
+        tool=T_tool,
+        base_xyz_rpy=base,
+        tool_xyz_rpy=tool,
+        kinematics_only=kinematics_only,
+    )

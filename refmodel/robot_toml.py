@@ -1,0 +1,283 @@
+"""Robot files in TOML: reading with full validation, and exact write-back.
+
+Format (design.md, "Robot files")::
+
+    name = "planar_2r"            # required
+    source = "Siciliano et al. 2009, Sec. 2.9.1"
+    convention = "dh"             # "dh" (standard, A = Rz Tz Tx Rx) | "mdh" (Craig)
+    gravity = [0.0, -9.81, 0.0]   # g0 in base axes, m/s^2
+    kinematics_only = false       # true: links may omit mass/com/inertia (zero mass)
+    base = { xyz = [0, 0, 0], rpy = [0, 0, 0] }   # optional T_0^b
+    tool = { xyz = [0, 0, 0.1], rpy = [0, 0, 0] } # optional T_e^n
+
+    [[links]]                     # one table per DH row
+    name = "upper_arm"            # optional
+    joint = "revolute"            # | "prismatic"
+    a = 1.0                       # m
+    alpha = 0.0                   # rad
+    d = 0.0                       # m   (joint variable adds to d for prismatic)
+    theta = 0.0                   # rad (joint variable adds to theta for revolute)
+    mass = 1.0                    # kg
+    com = [-0.5, 0.0, 0.0]        # m, in link frame i
+    inertia = { xx = 0.01, yy = 0.1, zz = 0.1, xy = 0.0, xz = 0.0, yz = 0.0 }  # about COM
+    viscous_friction = 0.0        # N m s/rad (optional)
+    coulomb_friction = 0.0        # N m (optional)
+    limits = [-3.14, 3.14]        # optional, rad or m
+    rotor = { inertia = 1e-4, gear_ratio = 100.0, mass = 0.5 }  # optional: motor of joint i
+
+Every error is a :class:`refmodel.errors.RobotFileError` whose message names the file
+and the field, e.g. ``arm.toml: links[2].inertia: principal moments ... break the
+triangle inequality``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from refmodel.errors import RobotFileError
+from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
+from refmodel.validation import check_inertial
+
+TOP_KEYS = {"name", "source", "convention", "gravity", "kinematics_only", "base", "tool", "links"}
+LINK_KEYS = {
+    "name", "joint", "a", "alpha", "d", "theta", "mass", "com", "inertia",
+    "viscous_friction", "coulomb_friction", "limits", "rotor",
+}
+INERTIA_KEYS = ("xx", "yy", "zz", "xy", "xz", "yz")
+ROTOR_KEYS = {"inertia", "gear_ratio", "mass"}
+POSE_KEYS = {"xyz", "rpy"}
+JOINT_KINDS = ("revolute", "prismatic")
+
+
+class _Reader:
+    """Typed access to TOML values that reports the file and the dotted field on error."""
+
+    def __init__(self, file: str) -> None:
+        self.file = file
+
+    def fail(self, field: str, problem: str) -> RobotFileError:
+        return RobotFileError(self.file, field, problem)
+
+    def keys(self, table: Any, field: str, allowed: set[str]) -> dict[str, Any]:
+        if not isinstance(table, dict):
+            raise self.fail(field, f"expected a table, got {type(table).__name__}")
+        unknown = sorted(set(table) - allowed)
+        if unknown:
+            raise self.fail(f"{field}.{unknown[0]}" if field else unknown[0],
+                            f"unknown key (allowed: {', '.join(sorted(allowed))})")
+        return table
+
+    def number(self, table: dict[str, Any], key: str, field: str, default: float | None = None) -> float:
+        where = f"{field}.{key}" if field else key
+        if key not in table:
+            if default is None:
+                raise self.fail(where, "missing required number")
+            return default
+        v = table[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.fail(where, f"expected a number, got {type(v).__name__} {v!r}")
+        v = float(v)
+        if not math.isfinite(v):
+            raise self.fail(where, f"non-finite value {v}")
+        return v
+
+    def vector(self, table: dict[str, Any], key: str, field: str, length: int,
+               default: tuple[float, ...] | None = None) -> tuple[float, ...]:
+        where = f"{field}.{key}" if field else key
+        if key not in table:
+            if default is None:
+                raise self.fail(where, f"missing required list of {length} numbers")
+            return default
+        v = table[key]
+        if not isinstance(v, list) or len(v) != length:
+            got = f"list of length {len(v)}" if isinstance(v, list) else type(v).__name__
+            raise self.fail(where, f"expected a list of {length} numbers, got {got}")
+        out = []
+        for i, x in enumerate(v):
+            if isinstance(x, bool) or not isinstance(x, (int, float)):
+                raise self.fail(f"{where}[{i}]", f"expected a number, got {type(x).__name__} {x!r}")
+            if not math.isfinite(x):
+                raise self.fail(f"{where}[{i}]", f"non-finite value {x}")
+            out.append(float(x))
+        return tuple(out)
+
+    def string(self, table: dict[str, Any], key: str, field: str, default: str | None = None) -> str:
+        where = f"{field}.{key}" if field else key
+        if key not in table:
+            if default is None:
+                raise self.fail(where, "missing required string")
+            return default
+        v = table[key]
+        if not isinstance(v, str):
+            raise self.fail(where, f"expected a string, got {type(v).__name__} {v!r}")
+        return v
+
+
+def _pose(r: _Reader, data: dict[str, Any], key: str) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+    if key not in data:
+        return None
+    t = r.keys(data[key], key, POSE_KEYS)
+    return (r.vector(t, "xyz", key, 3, (0.0, 0.0, 0.0)), r.vector(t, "rpy", key, 3, (0.0, 0.0, 0.0)))
+
+
+def _link(r: _Reader, raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, LinkSpec]:
+    f = f"links[{i}]"
+    t = r.keys(raw, f, LINK_KEYS)
+    kind = r.string(t, "joint", f)
+    if kind not in JOINT_KINDS:
+        raise r.fail(f"{f}.joint", f"unknown joint type {kind!r} (expected 'revolute' or 'prismatic')")
+    row = DHRow(kind, r.number(t, "a", f), r.number(t, "alpha", f), r.number(t, "d", f),  # type: ignore[arg-type]
+                r.number(t, "theta", f))
+    zero = 0.0 if kinematics_only else None
+    mass = r.number(t, "mass", f, zero)
+    com = r.vector(t, "com", f, 3, (0.0, 0.0, 0.0) if kinematics_only else None)
+    if "inertia" in t:
+        it = r.keys(t["inertia"], f"{f}.inertia", set(INERTIA_KEYS))
+        xx, yy, zz, xy, xz, yz = (r.number(it, k, f"{f}.inertia") for k in INERTIA_KEYS)
+        inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+    elif kinematics_only:
+        inertia = np.zeros((3, 3))
+    else:
+        raise r.fail(f"{f}.inertia", "missing required table {xx, yy, zz, xy, xz, yz}")
+    inertial = Inertial(mass, np.array(com), inertia)
+    check_inertial(r.file, f, inertial, allow_massless=kinematics_only)
+    limits = None
+    if "limits" in t:
+        lo, hi = r.vector(t, "limits", f, 2)
+        if not lo < hi:
+            raise r.fail(f"{f}.limits", f"lower limit {lo} must be below upper limit {hi}")
+        limits = (lo, hi)
+    fv = r.number(t, "viscous_friction", f, 0.0)
+    fs = r.number(t, "coulomb_friction", f, 0.0)
+    for key, v in (("viscous_friction", fv), ("coulomb_friction", fs)):
+        if v < 0:
+            raise r.fail(f"{f}.{key}", f"friction coefficient must be >= 0, got {v}")
+    rotor = None
+    if "rotor" in t:
+        rt = r.keys(t["rotor"], f"{f}.rotor", ROTOR_KEYS)
+        rotor = Rotor(r.number(rt, "inertia", f"{f}.rotor"), r.number(rt, "gear_ratio", f"{f}.rotor"),
+                      r.number(rt, "mass", f"{f}.rotor", 0.0))
+        for key, v in (("inertia", rotor.inertia), ("mass", rotor.mass)):
+            if v < 0:
+                raise r.fail(f"{f}.rotor.{key}", f"must be >= 0, got {v}")
+    name = r.string(t, "name", f, f"link{i + 1}")
+    return row, LinkSpec(name, inertial, limits, fv, fs, rotor)
+
+
+def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: bool = False) -> Robot:
+    """Build a :class:`Robot` from parsed TOML data, validating every field."""
+    r = _Reader(file)
+    r.keys(data, "", TOP_KEYS)
+    name = r.string(data, "name", "")
+    convention = r.string(data, "convention", "", "dh")
+    if convention not in ("dh", "mdh"):
+        raise r.fail("convention", f"unknown convention {convention!r} (expected 'dh' or 'mdh')")
+    gravity = r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81))
+    ko = data.get("kinematics_only", False)
+    if not isinstance(ko, bool):
+        raise r.fail("kinematics_only", f"expected true or false, got {ko!r}")
+    links = data.get("links")
+    if not isinstance(links, list) or not links:
+        raise r.fail("links", "expected at least one [[links]] table")
+    parsed = [_link(r, raw, i, ko or allow_massless) for i, raw in enumerate(links)]
+    return robot_from_dh(
+        name,
+        [p[0] for p in parsed],
+        [p[1] for p in parsed],
+        convention=convention,  # type: ignore[arg-type]
+        gravity=gravity,
+        base=_pose(r, data, "base"),
+        tool=_pose(r, data, "tool"),
+        source=r.string(data, "source", "", ""),
+        kinematics_only=ko,
+    )
+
+
+def load_robot_toml(path: str | Path, *, allow_massless: bool = False) -> Robot:
+    """Read and validate a TOML robot file; errors name the file and the field."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise RobotFileError(str(path), "file", f"cannot read: {e}") from e
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise RobotFileError(str(path), "toml", f"not valid TOML: {e}") from e
+    return parse_robot(data, str(path), allow_massless=allow_massless)
+
+
+def robot_to_dict(robot: Robot) -> dict[str, Any]:
+    """Inverse of :func:`parse_robot` for DH/MDH robots (exact: floats are kept as is)."""
+    if robot.dh is None or robot.convention not in ("dh", "mdh"):
+        raise ValueError(f"robot {robot.name!r} has no DH table ({robot.convention}); cannot write TOML")
+    out: dict[str, Any] = {"name": robot.name}
+    if robot.source:
+        out["source"] = robot.source
+    out["convention"] = robot.convention
+    out["gravity"] = [float(x) for x in robot.gravity]
+    if robot.kinematics_only:
+        out["kinematics_only"] = True
+    for key, pose in (("base", robot.base_xyz_rpy), ("tool", robot.tool_xyz_rpy)):
+        if pose is not None:
+            out[key] = {"xyz": list(pose[0]), "rpy": list(pose[1])}
+    links = []
+    for row, joint, link in zip(robot.dh, robot.joints, robot.links):
+        I = link.inertial.inertia
+        t: dict[str, Any] = {"name": link.name, "joint": row.joint, "a": row.a, "alpha": row.alpha,
+                             "d": row.d, "theta": row.theta}
+        t["mass"] = float(link.inertial.mass)
+        t["com"] = [float(x) for x in link.inertial.com]
+        t["inertia"] = {k: float(I[a, b]) for k, (a, b) in
+                        zip(INERTIA_KEYS, [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)])}
+        if joint.viscous_friction:
+            t["viscous_friction"] = joint.viscous_friction
+        if joint.coulomb_friction:
+            t["coulomb_friction"] = joint.coulomb_friction
+        if joint.limits is not None:
+            t["limits"] = list(joint.limits)
+        if joint.rotor is not None:
+            t["rotor"] = {"inertia": joint.rotor.inertia, "gear_ratio": joint.rotor.gear_ratio,
+                          "mass": joint.rotor.mass}
+        links.append(t)
+    out["links"] = links
+    return out
+
+
+def _toml_value(v: Any) -> str:
+    """One TOML value on one line: floats by repr (exact round trip), inline tables."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return json.dumps(v, ensure_ascii=False)  # a JSON string is a TOML basic string
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def dump_robot_toml(robot: Robot) -> str:
+    """TOML text of a DH/MDH robot; ``parse_robot(tomllib.loads(text))`` gives it back exactly."""
+    data = robot_to_dict(robot)
+    lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if k != "links"]
+    for link in data["links"]:
+        lines += ["", "[[links]]"] + [f"{k} = {_toml_value(v)}" for k, v in link.items()]
+    return "\n".join(lines) + "\n"
+
+
+def save_robot_toml(robot: Robot, path: str | Path) -> None:
+    """Write the robot file atomically (temporary file then rename: nothing half-written)."""
+    path = Path(path)
+    text = dump_robot_toml(robot)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)

@@ -1,0 +1,1 @@
+"""Running cases through engines, comparing, and presenting: runner, CLI, HTML."""

@@ -1,0 +1,121 @@
+"""The ``robocheck`` command line: run, eval, cases.
+
+Exit codes: 0 all within tolerance, 1 discrepancies found, 2 bad input or usage (a
+one-line message naming the file and field, never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from refmodel.errors import RobocheckError
+
+VECTOR_OPTIONS = {"--q", "--qd", "--qdd", "--tau", "--wrench"}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
+        self.exit(2, f"robocheck: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="robocheck", description="Validation harness for robot kinematics and dynamics.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="check every bundled robot and write the HTML report")
+    run.add_argument("--robots", help="comma-separated bundled names or .toml/.urdf paths (default: all)")
+    run.add_argument("--n", type=int, default=200, help="configurations per robot (default 200)")
+    run.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    run.add_argument("--out", default="robocheck-report", help="output folder (default ./robocheck-report)")
+
+    ev = sub.add_parser("eval", help="one robot, one engine, one configuration: JSON out")
+    ev.add_argument("robot", help="bundled robot name or path to a .toml/.urdf file")
+    ev.add_argument("--engine", default="refmodel", help="engine name or module:attribute")
+    ev.add_argument("--q", required=True, help="joint positions, comma-separated")
+    ev.add_argument("--qd", help="joint velocities (default zeros)")
+    ev.add_argument("--qdd", help="joint accelerations (for tau)")
+    ev.add_argument("--tau", help="joint torques (for qdd)")
+    ev.add_argument("--wrench", help="end-effector wrench f,mu (6 numbers, base axes; for static_torque)")
+    ev.add_argument("--quantities", help="comma-separated: fk,J,M,C,bias,g,tau,qdd,static_torque,T,U")
+
+    cs = sub.add_parser("cases", help="list the bundled robots")
+    cs.add_argument("--json", action="store_true", help="machine-readable output")
+    return p
+
+
+def cmd_eval(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from adapters.registry import make_engine
+    from cases.catalog import resolve_robot
+    from reports.evaluate import State, evaluate, parse_quantities
+    from reports.vectors import parse_vector
+
+    robot = resolve_robot(args.robot)
+    n = robot.n
+    quantities = parse_quantities(args.quantities)
+    q = parse_vector("--q", args.q, n)
+    qd = parse_vector("--qd", args.qd, n) if args.qd else np.zeros(n)
+    state = State(
+        q=q,
+        qd=qd,
+        qdd=parse_vector("--qdd", args.qdd, n) if args.qdd else None,
+        tau=parse_vector("--tau", args.tau, n) if args.tau else None,
+        wrench=parse_vector("--wrench", args.wrench, 6) if args.wrench else None,
+    )
+    engine = make_engine(args.engine, robot)
+    out = {"robot": robot.name, "engine": args.engine, "n": n, "q": q.tolist(), "qd": qd.tolist()}
+    out.update(evaluate(engine, state, quantities))
+    print(json.dumps(out, indent=2))
+    return 0
+
+
+def cmd_cases(args: argparse.Namespace) -> int:
+    from cases.catalog import bundled_cases, resolve_robot
+
+    rows = []
+    for case in bundled_cases():
+        robot = resolve_robot(case.name)
+        rows.append({"name": case.name, "kind": case.kind, "n": robot.n, "joints": "".join(
+            "R" if k == "revolute" else "P" for k in robot.kinds), "source": case.source, "path": str(case.path)})
+    if args.json:
+        print(json.dumps(rows, indent=2))
+        return 0
+    if not rows:
+        print("no bundled robots found")
+        return 0
+    w = max(len(r["name"]) for r in rows)
+    for r in rows:
+        print(f"{r['name']:<{w}}  {r['kind']:<8}  {r['n']:>2}  {r['joints']:<8}  {r['source']}")
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from reports.kinematic_run import run_kinematic_checks
+
+    if args.n < 1:
+        raise RobocheckError(f"--n: must be >= 1, got {args.n}")
+    robots = args.robots.split(",") if args.robots else None
+    return run_kinematic_checks(robots, n_samples=args.n, seed=args.seed, out=Path(args.out))
+
+
+def main(argv: list[str] | None = None) -> int:
+    from reports.vectors import glue_negative_values
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(glue_negative_values(argv, VECTOR_OPTIONS))
+    try:
+        return {"eval": cmd_eval, "cases": cmd_cases, "run": cmd_run}[args.command](args)
+    except RobocheckError as e:
+        print(f"robocheck: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("robocheck: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
