@@ -20,6 +20,10 @@ class UnknownEngine(RobocheckError, ValueError):
     """An engine name that is neither built in nor of the form module:attribute."""
 
 
+class UnsupportedRotorModel(RobocheckError, ValueError):
+    """An engine asked for a rotor model it cannot represent."""
+
+
 def available_engines() -> list[str]:
     """Built-in engines whose Python package can be imported here."""
     out = []
@@ -53,6 +57,19 @@ def engine_factory(spec: str) -> Callable[[Robot], object]:
         raise UnknownEngine(f"engine: module {module!r} has no attribute {attr!r}") from e
 
 
-def make_engine(spec: str, robot: Robot) -> object:
-    """Build the engine ``spec`` for ``robot``."""
-    return engine_factory(spec)(robot)
+def make_engine(spec: str, robot: Robot, rotor_model: str | None = None) -> object:
+    """Build the engine ``spec`` for ``robot``, optionally in a given rotor model.
+
+    An engine declares the rotor models it can represent in ``rotor_models``; asking for
+    another one is an :class:`UnsupportedRotorModel` error (exit code 2 in the CLI).
+    """
+    factory = engine_factory(spec)
+    if rotor_model is None:
+        return factory(robot)
+    supported = getattr(factory, "rotor_models", ("armature",))
+    if rotor_model not in supported:
+        raise UnsupportedRotorModel(
+            f"--rotor-model: engine {spec!r} cannot represent rotor model {rotor_model!r} "
+            f"(it supports: {', '.join(supported)})"
+        )
+    return factory(robot, rotor_model=rotor_model)

@@ -40,6 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--tau", help="joint torques (for qdd)")
     ev.add_argument("--wrench", help="end-effector wrench f,mu (6 numbers, base axes; for static_torque)")
     ev.add_argument("--quantities", help="comma-separated: fk,J,M,C,bias,g,tau,qdd,static_torque,T,U")
+    ev.add_argument("--rotor-model", choices=("full", "armature"),
+                    help="rotor model: full (textbook coupling) or armature (diag k_r^2 I_m); default: engine's own")
 
     cs = sub.add_parser("cases", help="list the bundled robots")
     cs.add_argument("--json", action="store_true", help="machine-readable output")
@@ -66,8 +68,10 @@ def cmd_eval(args: argparse.Namespace) -> int:
         tau=parse_vector("--tau", args.tau, n) if args.tau else None,
         wrench=parse_vector("--wrench", args.wrench, 6) if args.wrench else None,
     )
-    engine = make_engine(args.engine, robot)
+    engine = make_engine(args.engine, robot, args.rotor_model)
     out = {"robot": robot.name, "engine": args.engine, "n": n, "q": q.tolist(), "qd": qd.tolist()}
+    if args.rotor_model:
+        out["rotor_model"] = args.rotor_model
     out.update(evaluate(engine, state, quantities))
     print(json.dumps(out, indent=2))
     return 0

@@ -7,7 +7,8 @@ run`` checks refmodel against itself through identities whose derivatives are ex
 - ``J_O``: S(J_O,i) = (dR_e/dq_i) R_e^T, by complex step;
 - ``Jdot``: J-dot = dJ/dq qd, by complex step along qd;
 - ``R``: R_e^T R_e = I;
-- ``IK``: FK(IK(T)) = T for every closed-form solution, where the robot has one.
+- ``IK``: FK(IK(T)) = T for every closed-form solution, where the robot has one (on the
+  components the structure controls, see :func:`refmodel.ik.controlled_residual`).
 
 Tolerance: an error is the max-abs difference divided by a scale (the max-abs of the
 reference value, at least the robot's characteristic length for lengths); a complex-step
@@ -67,15 +68,13 @@ def _checks(robot: Robot, q: np.ndarray, qd: np.ndarray) -> dict[str, tuple[floa
 
 
 def _ik_check(robot: Robot, T: np.ndarray) -> float | None:
-    try:
-        from refmodel.ik import solve
-    except ImportError:
-        return None
+    from refmodel.ik import controlled_residual, solve
+
     try:
         sols = solve(robot, T)
     except (NotImplementedError, RobocheckError):
         return None
-    return float(max(np.abs(fk(robot, s) - T).max() for s in np.atleast_2d(sols)))
+    return float(controlled_residual(robot, sols, T).max())
 
 
 def _atomic_write(path: Path, write: Callable[[Path], None]) -> None:

@@ -1,0 +1,100 @@
+"""The robocheck command line: JSON of eval, exit codes, one-line errors (no traceback)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cases.catalog import resolve_robot
+from refmodel.jacobians import jacobian
+from refmodel.kinematics import fk
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def robocheck(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "reports.cli", *args], capture_output=True, text=True,
+                          cwd=cwd or ROOT, timeout=300)
+
+
+def test_eval_prints_json_with_the_documented_keys():
+    r = robocheck("eval", "planar_2r", "--engine", "refmodel", "--q", "0.1,-0.4", "--quantities", "fk,J")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert set(out) == {"robot", "engine", "n", "q", "qd", "fk", "J"}
+    assert out["n"] == 2 and out["q"] == [0.1, -0.4] and out["qd"] == [0.0, 0.0]
+    robot = resolve_robot("planar_2r")
+    np.testing.assert_allclose(out["fk"], fk(robot, np.array([0.1, -0.4])), atol=1e-15)
+    np.testing.assert_allclose(out["J"], jacobian(robot, np.array([0.1, -0.4])), atol=1e-15)
+
+
+def test_eval_accepts_a_path_and_negative_values(tmp_path):
+    src = (ROOT / "cases" / "robots" / "planar_2r.toml").read_text()
+    f = tmp_path / "mine.toml"
+    f.write_text(src)
+    r = robocheck("eval", str(f), "--q", "-0.1,0.2")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["q"] == [-0.1, 0.2]
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("eval", "planar_2r", "--q", "0.1"), "--q: expected 2 comma-separated numbers"),
+        (("eval", "planar_2r", "--q", "0.1,abc"), "--q[1]: not a number"),
+        (("eval", "planar_2r", "--q", "0.1,nan"), "--q[1]: non-finite"),
+        (("eval", "planar_2r", "--q", "0,0", "--engine", "nosuchengine"), "unknown engine 'nosuchengine'"),
+        (("eval", "planar_2r", "--q", "0,0", "--engine", "nosuchmodule:X"), "cannot import module"),
+        (("eval", "planar_2r", "--q", "0,0", "--quantities", "fk,bogus"), "unknown quantity 'bogus'"),
+        (("eval", "no_such_robot", "--q", "0"), "no_such_robot: robot: not a bundled robot"),
+        (("eval", "missing.toml", "--q", "0"), "missing.toml: file: no such file"),
+        (("eval",), "the following arguments are required"),
+        (("frobnicate",), "invalid choice"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(args, needle):
+    r = robocheck(*args)
+    assert r.returncode == 2
+    assert needle in r.stderr
+    assert "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_bad_robot_file_exits_2_naming_file_and_field(tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text((ROOT / "cases" / "robots" / "planar_2r.toml").read_text().replace(
+        'joint = "revolute"', 'joint = "helical"', 1))
+    r = robocheck("eval", str(f), "--q", "0,0")
+    assert r.returncode == 2
+    assert "bad.toml: links[0].joint: unknown joint type 'helical'" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_cases_lists_the_bundled_robots():
+    r = robocheck("cases", "--json")
+    assert r.returncode == 0, r.stderr
+    names = {c["name"] for c in json.loads(r.stdout)}
+    assert {"planar_2r", "planar_3r", "anthropomorphic_arm", "spherical_wrist", "stanford_arm",
+            "scara", "puma560"} <= names
+
+
+def test_run_writes_report_and_exits_0(tmp_path):
+    out = tmp_path / "rep"
+    r = robocheck("run", "--robots", "planar_2r,stanford_arm", "--n", "20", "--out", str(out))
+    assert r.returncode == 0, r.stdout + r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["discrepancies"] == 0 and summary["robots"] == 2
+    assert (out / "index.html").read_text().count("<tr>") >= 3
+    assert (out / "results.csv").is_file()
+
+
+def test_run_on_bad_robot_writes_nothing(tmp_path):
+    out = tmp_path / "rep"
+    r = robocheck("run", "--robots", "planar_2r,nope.toml", "--out", str(out))
+    assert r.returncode == 2
+    assert not out.exists()
