@@ -8,7 +8,6 @@ or a path to a TOML or URDF file.
 
 from __future__ import annotations
 
-import sys
 import tomllib
 from dataclasses import dataclass
 from functools import lru_cache
@@ -17,11 +16,19 @@ from pathlib import Path
 from refmodel.errors import RobotFileError
 from refmodel.loading import load_robot
 from refmodel.robot import Robot
+from refmodel.urdf import example_robot_data_dir
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
 
 #: Real robots from example-robot-data: name -> (path below robots/, end-effector link, note).
-URDF_ROBOTS: dict[str, tuple[str, str | None, str]] = {}
+URDF_ROBOTS: dict[str, tuple[str, str | None, str]] = {
+    "panda": ("panda_description/urdf/panda.urdf", "panda_hand",
+              "Franka Emika Panda, 7 DOF; fingers dropped, hand merged into link 7."),
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", "tool0", "Universal Robots UR5, 6 DOF, flange tool0."),
+    "kinova": ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector",
+               "Kinova Jaco2 j2s6s200, 6 DOF (continuous joints); fingers merged."),
+    "xarm7": ("xarm_description/urdf/xarm7.urdf", None, "UFactory xArm7, 7 DOF, end-effector link_eef."),
+}
 
 
 @dataclass(frozen=True)
@@ -33,15 +40,6 @@ class CaseInfo:
     kind: str  # "textbook" | "urdf"
     source: str
     ee_link: str | None = None
-
-
-def example_robot_data_dir() -> Path | None:
-    """``.../cmeel.prefix/share/example-robot-data/robots`` in this interpreter's site-packages."""
-    for entry in sys.path:
-        cand = Path(entry) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if cand.is_dir():
-            return cand
-    return None
 
 
 @lru_cache(maxsize=1)

@@ -89,14 +89,16 @@ def run_kinematic_checks(robots: list[str] | None, *, n_samples: int, seed: int,
     loaded = [(spec, resolve_robot(spec)) for spec in names]  # bad input fails before any output
     start = time.perf_counter()
     rows = []
+    bundled = {c.name for c in bundled_cases()}
     for spec, robot in loaded:
+        label = spec if spec in bundled else robot.name
         rng = np.random.default_rng(seed)
         qs = sample_configurations(robot, n_samples, rng)
         qds = rng.standard_normal((n_samples, robot.n))
         for k in range(n_samples):
             for check, (err, scale) in _checks(robot, qs[k], qds[k]).items():
                 rel = err / scale
-                rows.append({"robot": robot.name, "spec": spec, "check": check, "sample": k,
+                rows.append({"robot": label, "spec": spec, "check": check, "sample": k,
                              "abs_err": err, "rel_err": rel, "verdict": "agrees" if rel <= TOL else
                              "discrepancy", "seed": seed})
     df = pd.DataFrame(rows)
