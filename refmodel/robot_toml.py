@@ -79,13 +79,19 @@ class _Reader:
             if default is None:
                 raise self.fail(where, "missing required number")
             return default
-        v = table[key]
+        return self.scalar(where, table[key])
+
+    def scalar(self, where: str, v: Any) -> float:
+        """A finite float from a TOML integer or float (bool is not a number here)."""
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.fail(where, f"expected a number, got {type(v).__name__} {v!r}")
-        v = float(v)
-        if not math.isfinite(v):
-            raise self.fail(where, f"non-finite value {v}")
-        return v
+        try:
+            x = float(v)
+        except OverflowError:
+            raise self.fail(where, "integer too large for a float") from None
+        if not math.isfinite(x):
+            raise self.fail(where, f"non-finite value {x}")
+        return x
 
     def vector(self, table: dict[str, Any], key: str, field: str, length: int,
                default: tuple[float, ...] | None = None) -> tuple[float, ...]:
@@ -98,14 +104,7 @@ class _Reader:
         if not isinstance(v, list) or len(v) != length:
             got = f"list of length {len(v)}" if isinstance(v, list) else type(v).__name__
             raise self.fail(where, f"expected a list of {length} numbers, got {got}")
-        out = []
-        for i, x in enumerate(v):
-            if isinstance(x, bool) or not isinstance(x, (int, float)):
-                raise self.fail(f"{where}[{i}]", f"expected a number, got {type(x).__name__} {x!r}")
-            if not math.isfinite(x):
-                raise self.fail(f"{where}[{i}]", f"non-finite value {x}")
-            out.append(float(x))
-        return tuple(out)
+        return tuple(self.scalar(f"{where}[{i}]", x) for i, x in enumerate(v))
 
     def string(self, table: dict[str, Any], key: str, field: str, default: str | None = None) -> str:
         where = f"{field}.{key}" if field else key
@@ -257,7 +256,8 @@ def _toml_value(v: Any) -> str:
     if isinstance(v, (int, float)):
         return repr(float(v))
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)  # a JSON string is a TOML basic string
+        # a JSON string is a TOML basic string, except that TOML also forbids a raw DEL
+        return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
     if isinstance(v, list):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     if isinstance(v, dict):
