@@ -73,6 +73,8 @@ def cmd_eval(args: argparse.Namespace) -> int:
     if args.rotor_model:
         out["rotor_model"] = args.rotor_model
     out.update(evaluate(engine, state, quantities))
+    for note in robot.notes:  # e.g. URDF links without inertial data, dropped branches
+        print(f"robocheck: note: {note}", file=sys.stderr)
     print(json.dumps(out, indent=2))
     return 0
 

@@ -98,3 +98,35 @@ def test_run_on_bad_robot_writes_nothing(tmp_path):
     r = robocheck("run", "--robots", "planar_2r,nope.toml", "--out", str(out))
     assert r.returncode == 2
     assert not out.exists()
+
+
+BAD_FILES = {
+    "nan.toml": ('mass = 1.0', 'mass = nan', "links[0].mass: non-finite value nan"),
+    "zero_mass.toml": ('mass = 1.0', 'mass = 0.0', "links[0].mass: mass must be > 0"),
+    "short_com.toml": ('com = [-0.5, 0.0, 0.0]', 'com = [-0.5, 0.0]', "links[0].com: expected a list of 3 numbers"),
+    "unknown_key.toml": ('joint = "revolute"', 'joint = "revolute"\nlenght = 2.0', "links[0].lenght: unknown key"),
+    "syntax.toml": ('joint = "revolute"', 'joint = "revolute', "toml: not valid TOML"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD_FILES))
+def test_each_kind_of_bad_toml_exits_2_from_the_cli(tmp_path, name):
+    old, new, needle = BAD_FILES[name]
+    src = (ROOT / "cases" / "robots" / "planar_2r.toml").read_text()
+    assert old in src
+    f = tmp_path / name
+    f.write_text(src.replace(old, new, 1))
+    r = robocheck("eval", str(f), "--q", "0,0")
+    assert r.returncode == 2
+    assert f"{f}: {needle}" in r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_bad_urdf_exits_2_from_the_cli(tmp_path):
+    f = tmp_path / "broken.urdf"
+    f.write_text("<robot name='x'><link name='a'/><joint name='j' type='helical'><parent link='a'/>"
+                 "<child link='b'/></joint><link name='b'/></robot>")
+    r = robocheck("eval", str(f), "--q", "0")
+    assert r.returncode == 2
+    assert "broken.urdf" in r.stderr and "joint[j]" in r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
