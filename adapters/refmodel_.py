@@ -6,13 +6,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from refmodel import coriolis, dynamics, jacobians, kinematics, lagrange, statics
+from refmodel import bodies, coriolis, dynamics, jacobians, kinematics, lagrange, statics
 from refmodel.lagrange import RotorModel
 from refmodel.robot import Robot
 
 
 class RefmodelEngine:
-    """refmodel behind the Engine protocol; ``rotor_model`` "full" (textbook) or "armature"."""
+    """refmodel behind the Engine protocol; ``rotor_model`` "full" (textbook) or "armature".
+
+    Every method also accepts a batch (leading axes), which the cross-check uses.
+    """
+
+    batched = True
 
     name = "refmodel"
     rotor_models = ("full", "armature")
@@ -20,6 +25,7 @@ class RefmodelEngine:
     def __init__(self, robot: Robot, rotor_model: RotorModel = "full") -> None:
         self.robot = robot
         self.rotor_model: RotorModel = rotor_model
+        self._inertials = bodies.augmented_inertials(robot)
 
     def fk(self, q: np.ndarray) -> np.ndarray:
         return kinematics.fk(self.robot, q)
@@ -48,8 +54,12 @@ class RefmodelEngine:
     def static_torque(self, q: np.ndarray, wrench: np.ndarray) -> np.ndarray:
         return statics.static_torque(self.robot, q, wrench)
 
-    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float:
-        return float(lagrange.kinetic_energy(self.robot, q, qd, self.rotor_model))
+    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        return lagrange.kinetic_energy(self.robot, q, qd, self.rotor_model)
 
-    def potential_energy(self, q: np.ndarray) -> float:
-        return float(lagrange.potential_energy(self.robot, q))
+    def potential_energy(self, q: np.ndarray) -> np.ndarray:
+        return lagrange.potential_energy(self.robot, q)
+
+    def body_state(self, q: np.ndarray) -> bodies.BodyState:
+        """Per-body world quantities (link poses, augmented masses, COMs, tensors)."""
+        return bodies.body_state(self.robot, q, self._inertials)

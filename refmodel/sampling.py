@@ -1,6 +1,8 @@
-"""Random configurations within joint limits (seeded, reproducible)."""
+"""Random configurations and states within joint limits (seeded, reproducible)."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -15,3 +17,35 @@ def sample_configurations(robot: Robot, n_samples: int, rng: np.random.Generator
     lo = np.array([j.limits[0] if j.limits else -UNLIMITED[j.kind] for j in robot.joints])
     hi = np.array([j.limits[1] if j.limits else UNLIMITED[j.kind] for j in robot.joints])
     return lo + (hi - lo) * rng.random((n_samples, robot.n))
+
+
+@dataclass(frozen=True)
+class States:
+    """A batch of robot states: q, qd, qdd, tau (n_samples, n) and wrench (n_samples, 6).
+
+    qd, qdd are standard normal (rad/s, rad/s^2 or m/s, m/s^2); tau is standard normal
+    scaled by ``tau_scale`` (N m); the wrench [f; mu] standard normal (N, N m).
+    """
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    wrench: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.q)
+
+
+def sample_states(robot: Robot, n_samples: int, seed: int, tau_scale: float = 1.0) -> States:
+    """Seeded states: the same (robot, n_samples, seed) always gives the same states."""
+    rng = np.random.default_rng(seed)
+    q = sample_configurations(robot, n_samples, rng)
+    n = robot.n
+    return States(
+        q=q,
+        qd=rng.standard_normal((n_samples, n)),
+        qdd=rng.standard_normal((n_samples, n)),
+        tau=tau_scale * rng.standard_normal((n_samples, n)),
+        wrench=rng.standard_normal((n_samples, 6)),
+    )

@@ -1,0 +1,89 @@
+"""Proof that the cross-check finds bugs: every planted bug of the faulty engine is
+detected and localised to the right quantity (and link, where the bug has one).
+
+The detection table is printed (visible in CI output) and the test fails if any bug
+slips through or is localised wrongly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import faulty_engine as fe
+import numpy as np
+import pytest
+
+from adapters.registry import available_engines
+from cases.catalog import resolve_robot
+from refmodel.robot import Robot
+from refmodel.sampling import sample_states
+from reports.crosscheck import crosscheck_robot
+
+BASES = available_engines()
+
+
+def robot_for(bug: str) -> Robot:
+    """The robot each bug is planted in: the Puma 560 (rotors, offsets, anisotropic inertias), the
+    Stanford arm for the prismatic joint, the Puma with viscous friction for friction."""
+    if bug == "prismatic_as_revolute":
+        return resolve_robot("stanford_arm")
+    robot = resolve_robot("puma560")
+    if bug == "friction_missing":
+        robot = dataclasses.replace(robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.5)
+                                                        for j in robot.joints))
+    return robot
+
+
+def expected_link(bug: str, robot: Robot) -> int | None:
+    """The 1-based link the bug is planted in (as the planting functions choose it)."""
+    where = {
+        "inertia_wrong_frame": lambda: fe._heaviest_anisotropic(robot) + 1,
+        "missing_parallel_axis": lambda: fe._offset_link(robot) + 1,
+        "com_at_body_origin": lambda: fe._offset_link(robot) + 1,
+        "joint_axis_flipped": lambda: robot.n // 2 + 1,
+        "prismatic_as_revolute": lambda: [j.kind for j in robot.joints].index("prismatic") + 1,
+        "off_by_one_link": lambda: 2,
+    }
+    return where[bug]() if bug in where else None
+
+
+def detect(bug: str, base: str) -> tuple[bool, bool, str]:
+    robot = robot_for(bug)
+    engine = fe.faulty_engine(bug, robot, base=base)
+    res = crosscheck_robot(robot, robot.name, {"faulty": engine}, sample_states(robot, 30, seed=3), seed=3)
+    detected = bool((res.rows.verdict == "discrepancy").any())
+    findings = res.localisation.get("faulty", [])
+    _, want = fe.BUGS[bug]
+    link = expected_link(bug, robot)
+    localised = any(want in (f["cause"] + " " + f["detail"]) and (link is None or f["link"] == link)
+                    for f in findings)
+    summary = "; ".join(f"{f['cause']} (link {f['link']})" for f in findings)
+    return detected, localised, summary
+
+
+@pytest.mark.parametrize("base", BASES)
+def test_every_planted_bug_is_detected_and_localised(base, capsys):
+    table = []
+    for bug in fe.BUGS:
+        detected, localised, summary = detect(bug, base)
+        table.append((bug, detected, localised, summary))
+    with capsys.disabled():
+        print(f"\nDetection table (faulty engine wrapping {base}):")
+        for bug, d, loc, s in table:
+            print(f"  {bug:26s} detected={'yes' if d else 'NO '} localised={'yes' if loc else 'NO '}  {s}")
+    missed = [b for b, d, loc, _ in table if not (d and loc)]
+    assert not missed, f"bugs not detected or not localised: {missed}"
+    assert len(table) >= 12
+
+
+def test_correct_engine_gives_no_discrepancy_and_no_finding():
+    robot = resolve_robot("puma560")
+    from adapters.refmodel_ import RefmodelEngine
+
+    res = crosscheck_robot(robot, "puma560", {"same": RefmodelEngine(robot, "armature")},
+                           sample_states(robot, 50, seed=4), seed=4)
+    assert not (res.rows.verdict == "discrepancy").any()
+    assert res.localisation == {}
+    # the rotor modelling difference is reported, with its size, as such
+    md = res.rows[res.rows.verdict == "modelling difference"]
+    assert set(md.quantity) >= {"M", "tau"} and np.nanmax(md.rel_err) > 1e-6
