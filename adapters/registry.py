@@ -13,6 +13,8 @@ from refmodel.robot import Robot
 #: name -> (module, class, pip extra to install, Python package it needs)
 BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
     "refmodel": ("adapters.refmodel_", "RefmodelEngine", None, None),
+    "pinocchio": ("adapters.pinocchio_", "PinocchioEngine", "pinocchio", "pinocchio"),
+    "mujoco": ("adapters.mujoco_", "MujocoEngine", "mujoco", "mujoco"),
 }
 
 
