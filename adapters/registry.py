@@ -35,7 +35,7 @@ def available_engines() -> list[str]:
     return out
 
 
-def engine_factory(spec: str) -> Callable[[Robot], object]:
+def engine_factory(spec: str) -> Callable[..., object]:
     """The class (or factory) behind an engine name or a "module:attribute" string."""
     if spec in BUILTIN:
         module, attr, extra, pkg = BUILTIN[spec]
@@ -62,16 +62,20 @@ def engine_factory(spec: str) -> Callable[[Robot], object]:
 def make_engine(spec: str, robot: Robot, rotor_model: str | None = None) -> object:
     """Build the engine ``spec`` for ``robot``, optionally in a given rotor model.
 
-    An engine declares the rotor models it can represent in ``rotor_models``; asking for
-    another one is an :class:`UnsupportedRotorModel` error (exit code 2 in the CLI).
+    An engine declares the rotor models it can represent in ``rotor_models`` (and then takes
+    a ``rotor_model`` keyword); one that declares none is taken to model rotors as armature
+    only, like Pinocchio's and MuJoCo's native models. Asking for a model an engine cannot
+    represent is an :class:`UnsupportedRotorModel` error (exit code 2 in the CLI).
     """
     factory = engine_factory(spec)
     if rotor_model is None:
         return factory(robot)
-    supported = getattr(factory, "rotor_models", ("armature",))
+    declared = getattr(factory, "rotor_models", None)
+    supported = declared if declared is not None else ("armature",)
     if rotor_model not in supported:
         raise UnsupportedRotorModel(
             f"--rotor-model: engine {spec!r} cannot represent rotor model {rotor_model!r} "
             f"(it supports: {', '.join(supported)})"
         )
-    return factory(robot, rotor_model=rotor_model)
+    # an engine that declares no rotor models is taken to be armature-only and built as is
+    return factory(robot, rotor_model=rotor_model) if declared is not None else factory(robot)

@@ -1,4 +1,4 @@
-"""The ``robocheck`` command line: run, eval, cases.
+"""The ``robocheck`` command line: run, eval, cases, and the commands of PLUGIN_COMMANDS.
 
 Exit codes: 0 all within tolerance, 1 discrepancies found, 2 bad input or usage (a
 one-line message naming the file and field, never a traceback).
@@ -15,6 +15,10 @@ from refmodel.errors import RobocheckError
 
 VECTOR_OPTIONS = {"--q", "--qd", "--qdd", "--tau", "--wrench"}
 
+#: Further sub-commands, each a module with ``HELP``, ``add_arguments(parser)`` and
+#: ``main(args) -> int`` (exit code); such a module keeps its heavy imports inside ``main``.
+PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench"}
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
@@ -25,11 +29,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="robocheck", description="Validation harness for robot kinematics and dynamics.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    run = sub.add_parser("run", help="check every bundled robot and write the HTML report")
-    run.add_argument("--robots", help="comma-separated bundled names or .toml/.urdf paths (default: all)")
-    run.add_argument("--n", type=int, default=200, help="configurations per robot (default 200)")
+    run = sub.add_parser("run", help="cross-check robots x engines and write the HTML report")
+    run.add_argument("--robots", help="comma-separated bundled names or .toml/.urdf paths (default: all bundled)")
+    run.add_argument("--engines", help="comma-separated engine names or module:attribute (default: all available)")
+    run.add_argument("--n", type=int, default=100, help="states per robot (default 100)")
     run.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    run.add_argument("--quantities", help="comma-separated subset of fk,J,M,C,bias,g,tau,qdd,static_torque,T,U")
+    run.add_argument("--tol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
+    run.add_argument("--rotor-model", default="armature", choices=("armature", "full"),
+                     help="rotor model the engines are compared in (default armature)")
     run.add_argument("--out", default="robocheck-report", help="output folder (default ./robocheck-report)")
+    run.add_argument("--resume", action="store_true", help="complete an interrupted run in --out")
 
     ev = sub.add_parser("eval", help="one robot, one engine, one configuration: JSON out")
     ev.add_argument("robot", help="bundled robot name or path to a .toml/.urdf file")
@@ -45,6 +55,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     cs = sub.add_parser("cases", help="list the bundled robots")
     cs.add_argument("--json", action="store_true", help="machine-readable output")
+
+    import importlib
+    import importlib.util
+
+    for name, module in PLUGIN_COMMANDS.items():
+        if importlib.util.find_spec(module) is not None:
+            mod = importlib.import_module(module)
+            mod.add_arguments(sub.add_parser(name, help=mod.HELP))
     return p
 
 
@@ -100,12 +118,17 @@ def cmd_cases(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from reports.kinematic_run import run_kinematic_checks
+    from reports.run import print_summary, run, settings_from
 
-    if args.n < 1:
-        raise RobocheckError(f"--n: must be >= 1, got {args.n}")
-    robots = args.robots.split(",") if args.robots else None
-    return run_kinematic_checks(robots, n_samples=args.n, seed=args.seed, out=Path(args.out))
+    def split(text: str | None) -> list[str] | None:
+        return [t.strip() for t in text.split(",") if t.strip()] if text else None
+
+    settings = settings_from(split(args.robots), split(args.engines), args.n, args.seed, split(args.quantities),
+                             args.tol, args.rotor_model)
+    out = Path(args.out)
+    summary = run(settings, out, resume=args.resume)
+    print_summary(summary, out)
+    return 0 if not summary["discrepancies"] and not summary["errors"] else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -114,7 +137,12 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = build_parser().parse_args(glue_negative_values(argv, VECTOR_OPTIONS))
     try:
-        return {"eval": cmd_eval, "cases": cmd_cases, "run": cmd_run}[args.command](args)
+        commands = {"eval": cmd_eval, "cases": cmd_cases, "run": cmd_run}
+        if args.command in commands:
+            return commands[args.command](args)
+        import importlib
+
+        return int(importlib.import_module(PLUGIN_COMMANDS[args.command]).main(args))
     except RobocheckError as e:
         print(f"robocheck: error: {e}", file=sys.stderr)
         return 2

@@ -69,6 +69,8 @@ def evaluate(engine: Any, quantity: str, states: States) -> Evaluation:
             return Evaluation(_call(fn, columns))
         except NotImplementedError as e:
             return Evaluation(None, status=tp.NOT_AVAILABLE, message=str(e))
+        except Exception:
+            pass  # retried below one sample at a time, so that the failure is attributed
     out: list[np.ndarray | None] = []
     errors: dict[int, str] = {}
     for k in range(len(states)):
@@ -138,12 +140,14 @@ def crosscheck_robot(
     rotor_model: RotorModel = "armature",
     quantities: tuple[str, ...] = ALL_QUANTITIES,
     localise: bool = True,
+    tol: float = tp.TOL,
 ) -> RobotResult:
     """Compare ``engines`` (name -> built engine) with the reference on ``states``."""
     ref_engine = RefmodelEngine(robot, rotor_model)
     ref = {q: evaluate(ref_engine, q, states) for q in quantities}
     scales = tp.robot_scales(robot)
-    cond = np.linalg.cond(ref["M"].values) if "M" in ref and ref["M"].values is not None else None
+    M_ref = ref["M"].values if "M" in ref else evaluate(ref_engine, "M", states).values
+    cond = np.linalg.cond(M_ref) if M_ref is not None else None
     rows: list[dict[str, Any]] = []
     results: dict[str, dict[str, Evaluation]] = {}
     for name, engine in engines.items():
@@ -151,7 +155,7 @@ def crosscheck_robot(
         for quantity in quantities:
             ev = evaluate(engine, quantity, states)
             results[name][quantity] = ev
-            rows += _rows(label, name, quantity, ev, ref[quantity], scales, cond, seed)
+            rows += _rows(label, name, quantity, ev, ref[quantity], scales, cond, seed, tol)
     if rotor_model == "armature" and any(j.rotor is not None and j.rotor.inertia for j in robot.joints):
         rows += _rotor_rows(robot, label, states, ref, scales, seed, quantities)
     df = pd.DataFrame(rows, columns=COLUMNS)
@@ -167,7 +171,7 @@ def crosscheck_robot(
 
 
 def _rows(label: str, engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: tp.RobotScales,
-          cond: np.ndarray | None, seed: int) -> list[dict[str, Any]]:
+          cond: np.ndarray | None, seed: int, base_tol: float = tp.TOL) -> list[dict[str, Any]]:
     base = {"robot": label, "engine": engine, "seed": seed}
     subs = ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
     if ev.values is None or ref.values is None:
@@ -183,7 +187,7 @@ def _rows(label: str, engine: str, quantity: str, ev: Evaluation, ref: Evaluatio
     for sub, err in errors_of(quantity, ref.values, ev.values).items():
         scale = _scale(sub, ref.values, scales)
         for k, e in enumerate(err):
-            tol = tp.TOL * (float(cond[k]) if quantity == "qdd" and cond is not None else 1.0)
+            tol = base_tol * (float(cond[k]) if quantity == "qdd" and cond is not None else 1.0)
             rel = float(e) / scale
             row = {**base, "quantity": sub, "sample": k, "abs_err": float(e), "rel_err": rel, "tol": tol,
                    "verdict": tp.verdict(rel, tol), "message": ""}

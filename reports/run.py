@@ -1,0 +1,295 @@
+"""``robocheck run``: robots x engines x quantities cross-checked, written incrementally.
+
+Layout of the output folder::
+
+    run.json          the settings (robots, engines, N, seed, quantities, tol, rotor model)
+    parts/NNN.csv     the rows of one robot, written atomically when it is done
+    parts/NNN.json    that robot's localisation findings and engine notes
+    results.csv       all rows (robot, engine, quantity, sample, abs_err, rel_err, tol, verdict, seed, message)
+    summary.json      the matrix robot x engine x quantity: worst relative error and verdict
+    junit.xml         one test case per robot x engine x quantity
+    index.html        the report (reports/html.py)
+
+An interrupted run keeps the robots it finished; ``--resume`` computes only the missing
+ones (same settings required) and assembles the same results as an uninterrupted run.
+A robot or engine that fails to build becomes an ``error`` row; the run goes on.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from adapters.registry import engine_factory, make_engine
+from cases.catalog import bundled_cases, resolve_robot
+from refmodel.errors import RobocheckError
+from refmodel.sampling import sample_states
+from reports import tolerances as tp
+from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
+
+REFERENCE = "refmodel"
+
+
+class RunSettingsMismatch(RobocheckError, ValueError):
+    """--resume on a folder written with other settings."""
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """What a run computes; equal settings give equal results."""
+
+    robots: tuple[str, ...]
+    engines: tuple[str, ...]
+    n_samples: int
+    seed: int
+    quantities: tuple[str, ...]
+    tol: float
+    rotor_model: str
+
+    def to_json(self) -> dict[str, Any]:
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+
+def default_engines() -> tuple[str, ...]:
+    from adapters.registry import available_engines
+
+    return tuple(e for e in available_engines() if e != REFERENCE)
+
+
+def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples: int, seed: int,
+                  quantities: list[str] | None, tol: float, rotor_model: str) -> RunSettings:
+    """Validate the arguments of a run (bad ones raise before anything is written)."""
+    if n_samples < 1:
+        raise RobocheckError(f"--n: must be >= 1, got {n_samples}")
+    if not (tol > 0 and np.isfinite(tol)):
+        raise RobocheckError(f"--tol: must be a positive number, got {tol}")
+    if rotor_model not in ("armature", "full"):
+        raise RobocheckError(f"--rotor-model: expected 'armature' or 'full', got {rotor_model!r}")
+    robots = robots or [c.name for c in bundled_cases()]
+    for spec in robots:
+        resolve_robot(spec)  # bad robot files stop the run before any output (exit 2)
+    engines = [e for e in (engines or list(default_engines())) if e != REFERENCE]
+    if not engines:
+        raise RobocheckError("--engines: no engine to compare with the reference (install robocheck[engines])")
+    for e in engines:
+        engine_factory(e)  # unknown engines / missing packages: exit 2
+    quantities = quantities or list(ALL_QUANTITIES)
+    for q in quantities:
+        if q not in ALL_QUANTITIES:
+            raise RobocheckError(f"--quantities: unknown quantity {q!r} (known: {', '.join(ALL_QUANTITIES)})")
+    return RunSettings(tuple(robots), tuple(engines), n_samples, seed, tuple(quantities), tol, rotor_model)
+
+
+def _atomic_write(path: Path, write: Callable[[Path], object]) -> None:
+    tmp = path.with_name(path.name + ".part")
+    write(tmp)
+    os.replace(tmp, path)
+
+
+def _progress(i: int, total: int, label: str, t0: float) -> None:
+    width = 30
+    done = int(width * i / total)
+    line = f"\r[{'#' * done}{'.' * (width - done)}] {i}/{total} robots  {time.perf_counter() - t0:6.1f} s  {label:<28}"
+    if sys.stderr.isatty():
+        print(line, end="" if i < total else "\n", file=sys.stderr, flush=True)
+    else:
+        print(line.strip(), file=sys.stderr, flush=True)
+
+
+def _robot_label(spec: str) -> str:
+    return spec if spec in {c.name for c in bundled_cases()} else Path(spec).stem
+
+
+def check_one_robot(spec: str, settings: RunSettings) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Rows and notes (localisation, engine errors) of one robot; never raises for engine failures."""
+    label = _robot_label(spec)
+    robot = resolve_robot(spec)
+    states = sample_states(robot, settings.n_samples, settings.seed)
+    engines, extra_rows, notes = {}, [], {"robot": label, "notes": list(robot.notes), "engines": {}}
+    for name in settings.engines:
+        try:
+            engines[name] = make_engine(name, robot, settings.rotor_model)
+            notes["engines"][name] = "built"
+        except Exception as e:  # an engine failing to build is a result
+            msg = f"{type(e).__name__}: {e}".splitlines()[0]
+            notes["engines"][name] = msg
+            verdict = tp.NOT_AVAILABLE if "rotor model" in msg else tp.ERROR
+            extra_rows += [{"robot": label, "engine": name, "quantity": q, "sample": -1, "abs_err": np.nan,
+                            "rel_err": np.nan, "tol": np.nan, "verdict": verdict, "seed": settings.seed,
+                            "message": msg} for q in _subquantities(settings.quantities)]
+    result = crosscheck_robot(robot, label, engines, states, seed=settings.seed,
+                              rotor_model=settings.rotor_model,  # type: ignore[arg-type]
+                              quantities=settings.quantities, tol=settings.tol)
+    rows = pd.concat([result.rows, pd.DataFrame(extra_rows, columns=COLUMNS)], ignore_index=True) \
+        if extra_rows else result.rows
+    notes["localisation"] = result.localisation
+    notes["cond_M_max"] = _cond_max(result)
+    return rows, notes
+
+
+def _cond_max(result: Any) -> float | None:
+    M = result.reference.get("M")
+    if M is None or M.values is None:
+        return None
+    return float(np.nanmax(np.linalg.cond(M.values)))
+
+
+def _subquantities(quantities: tuple[str, ...]) -> list[str]:
+    return [s for q in quantities for s in (("fk_pos", "fk_rot") if q == "fk" else (q,))]
+
+
+def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True) -> dict[str, Any]:
+    """Compute (or complete, with ``resume``) the run into ``out``; returns the summary."""
+    out.mkdir(parents=True, exist_ok=True)
+    parts = out / "parts"
+    parts.mkdir(exist_ok=True)
+    manifest = out / "run.json"
+    if resume and manifest.exists():
+        old = json.loads(manifest.read_text())
+        if old != settings.to_json():
+            raise RunSettingsMismatch(f"{manifest}: settings: --resume needs the same settings as the "
+                                      f"interrupted run ({old}), got {settings.to_json()}")
+    else:
+        for f in parts.glob("*"):
+            f.unlink()
+        _atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
+    t0 = time.perf_counter()
+    total = len(settings.robots)
+    for i, spec in enumerate(settings.robots):
+        stem = parts / f"{i:03d}"
+        if resume and stem.with_suffix(".csv").exists() and stem.with_suffix(".json").exists():
+            _progress(i + 1, total, f"{_robot_label(spec)} (kept)", t0)
+            continue
+        _progress(i, total, _robot_label(spec), t0)
+        try:
+            rows, notes = check_one_robot(spec, settings)
+        except Exception as e:  # a robot failing to load or crashing: an error row, the run goes on
+            msg = f"{type(e).__name__}: {e}".splitlines()[0]
+            rows = pd.DataFrame([{"robot": _robot_label(spec), "engine": "(robot)", "quantity": "build",
+                                  "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
+                                  "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
+            notes = {"robot": _robot_label(spec), "error": msg, "localisation": {}}
+        _atomic_write(stem.with_suffix(".json"), lambda p, n=notes: p.write_text(json.dumps(n, indent=2,
+                                                                                          default=_json)))
+        _atomic_write(stem.with_suffix(".csv"), lambda p, r=rows: r.to_csv(p, index=False))
+    _progress(total, total, "done", t0)
+    return assemble(out, settings, duration=time.perf_counter() - t0, html=html)
+
+
+def _json(o: Any) -> Any:
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, (np.floating,)):
+        return float(o)
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    raise TypeError(type(o).__name__)
+
+
+def load_parts(out: Path, settings: RunSettings) -> tuple[pd.DataFrame, list[dict[str, Any]]]:
+    frames, notes = [], []
+    for i in range(len(settings.robots)):
+        stem = out / "parts" / f"{i:03d}"
+        frames.append(pd.read_csv(stem.with_suffix(".csv"), keep_default_na=False,
+                                  na_values={"abs_err": [""], "rel_err": [""], "tol": [""]}))
+        notes.append(json.loads(stem.with_suffix(".json").read_text()))
+    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=COLUMNS)
+    return df, notes
+
+
+VERDICT_ORDER = [tp.ERROR, tp.DISCREPANCY, tp.MODELLING, tp.AGREES, tp.NOT_AVAILABLE]
+
+
+def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
+    """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
+    cells = []
+    for (robot, engine, quantity), g in df.groupby(["robot", "engine", "quantity"], sort=False):
+        verdicts = set(g.verdict)
+        verdict = next(v for v in VERDICT_ORDER if v in verdicts)
+        rel = pd.to_numeric(g.rel_err, errors="coerce")
+        worst_i = rel.idxmax() if rel.notna().any() else None
+        cells.append({
+            "robot": robot, "engine": engine, "quantity": quantity, "verdict": verdict,
+            "worst_rel_err": None if worst_i is None else float(rel[worst_i]),
+            "worst_sample": None if worst_i is None else int(g.loc[worst_i, "sample"]),
+            "samples": int((g["sample"] >= 0).sum()),
+            "discrepancies": int((g.verdict == tp.DISCREPANCY).sum()),
+            "errors": int((g.verdict == tp.ERROR).sum()),
+            "message": next((m for m in g.message if isinstance(m, str) and m), ""),
+        })
+    return cells
+
+
+def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True) -> dict[str, Any]:
+    """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts."""
+    df, notes = load_parts(out, settings)
+    cells = matrix(df)
+    summary = {
+        "settings": settings.to_json(),
+        "versions": engine_versions(),
+        "duration_s": round(duration, 3),
+        "robots": len(settings.robots),
+        "rows": len(df),
+        "discrepancies": int((df.verdict == tp.DISCREPANCY).sum()),
+        "errors": int((df.verdict == tp.ERROR).sum()),
+        "cells": cells,
+        "robot_notes": notes,
+        "policy": {"tol": settings.tol, "floor": tp.FLOOR,
+                   "qdd": "tol x cond(B) (solved quantity)", "scale": "max |X_ref| over the sweep, floored"},
+    }
+    _atomic_write(out / "results.csv", lambda p: df.to_csv(p, index=False))
+    _atomic_write(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=_json)))
+    from reports.junit import junit_xml
+
+    _atomic_write(out / "junit.xml", lambda p: p.write_text(junit_xml(summary), encoding="utf-8"))
+    if html:
+        from reports.html import render_report
+
+        render_report(out, df, summary)
+    return summary
+
+
+def engine_versions() -> dict[str, str]:
+    import importlib.metadata as md
+
+    out = {"python": sys.version.split()[0]}
+    for dist in ("robocheck", "numpy", "pin", "mujoco", "pandas"):
+        try:
+            out[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            out[dist] = "not installed"
+    return out
+
+
+def print_summary(summary: dict[str, Any], out: Path) -> None:
+    """A compact terminal summary: one line per robot x engine, worst error and verdict."""
+    cells = [c for c in summary["cells"] if c["engine"] != REFERENCE]
+    by = {}
+    for c in cells:
+        by.setdefault((c["robot"], c["engine"]), []).append(c)
+    w = max((len(r) for r, _ in by), default=5)
+    for (robot, engine), cs in by.items():
+        bad = [c["quantity"] for c in cs if c["verdict"] in (tp.DISCREPANCY, tp.ERROR)]
+        worst = max((c["worst_rel_err"] for c in cs if c["worst_rel_err"] is not None
+                     and c["verdict"] != tp.MODELLING), default=None)
+        na = sum(c["verdict"] == tp.NOT_AVAILABLE for c in cs)
+        mark = "ok " if not bad else "BAD"
+        worst_s = f"{worst:.1e}" if worst is not None else "   -   "
+        extra = f"  not available: {na}" if na else ""
+        print(f"{mark} {robot:<{w}}  {engine:<10} worst rel err {worst_s}  "
+              f"{'discrepant: ' + ', '.join(bad) if bad else ''}{extra}")
+    s = summary["settings"]
+    verdict = "all agree" if not summary["discrepancies"] and not summary["errors"] else \
+        f"{summary['discrepancies']} discrepant samples, {summary['errors']} errors"
+    print(f"robocheck run: {summary['robots']} robots x {len(s['engines'])} engines x {len(s['quantities'])} "
+          f"quantities x {s['n_samples']} states (seed {s['seed']}): {verdict}; {summary['duration_s']:.1f} s; "
+          f"report: {out / 'index.html'}")

@@ -1,0 +1,95 @@
+"""The cross-check on correct engines: no false alarms on large sweeps; eval for every engine;
+the registry's errors. Parametrised over the engine registry."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from adapters import registry
+from adapters.registry import available_engines, make_engine
+from cases.catalog import bundled_cases, resolve_robot
+from refmodel.errors import EngineNotAvailable
+from refmodel.sampling import sample_states
+from reports.crosscheck import crosscheck_robot
+
+ROOT = Path(__file__).resolve().parents[1]
+ENGINES = [e for e in available_engines() if e != "refmodel"]
+N_SWEEP = 1000
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_no_discrepancy_on_every_bundled_robot_at_1000_states(engine):
+    worst = {}
+    for case in bundled_cases():
+        robot = resolve_robot(case.name)
+        res = crosscheck_robot(robot, case.name, {engine: make_engine(engine, robot, "armature")},
+                               sample_states(robot, N_SWEEP, seed=11), seed=11, localise=False)
+        rows = res.rows[res.rows.engine == engine]
+        assert (rows["sample"] >= 0).all(), rows[rows["sample"] < 0].message.tolist()
+        bad = rows[rows.verdict != "agrees"]
+        assert bad.empty, f"{case.name}: {bad.head().to_dict('records')}"
+        worst[case.name] = float(rows.rel_err.max())
+    print(f"\n{engine}: worst relative error per robot at N={N_SWEEP}:",
+          {k: f"{v:.1e}" for k, v in worst.items()})
+    assert max(worst.values()) < 1e-11  # the engines agree to ~1e-13 (design.md)
+
+
+def eval_json(*args: str) -> tuple[int, dict, str]:
+    r = subprocess.run([sys.executable, "-m", "reports.cli", "eval", *args], capture_output=True, text=True,
+                       cwd=ROOT, timeout=300)
+    return r.returncode, (json.loads(r.stdout) if r.returncode == 0 else {}), r.stderr
+
+
+@pytest.mark.parametrize("engine", available_engines())
+def test_eval_gives_the_same_keys_and_values_for_every_engine(engine):
+    q, qd, qdd = "0.1,-0.3,0.2,0.4,-0.5,0.6", "0.3,0.1,-0.2,0.5,0.1,-0.4", "1,0,-1,0.5,0,0.2"
+    common = ("puma560", "--q", q, "--qd", qd, "--qdd", qdd, "--tau", "1,2,3,0.1,0.2,0.3",
+              "--wrench", "1,0,2,0,0.1,0", "--quantities", "fk,J,M,C,bias,g,tau,qdd,static_torque,T,U",
+              "--rotor-model", "armature")
+    rc, out, err = eval_json(*common, "--engine", engine)
+    assert rc == 0, err
+    _, ref, _ = eval_json(*common, "--engine", "refmodel")
+    assert set(out) == set(ref) == {"robot", "engine", "n", "q", "qd", "rotor_model", "fk", "J", "M", "C", "bias",
+                                    "g", "tau", "qdd", "static_torque", "T", "U"}
+    for key in ("fk", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U"):
+        np.testing.assert_allclose(out[key], ref[key], rtol=1e-9, atol=1e-9, err_msg=key)
+
+
+def test_engine_that_cannot_represent_the_rotor_model_exits_2():
+    if "mujoco" not in available_engines():
+        pytest.skip("mujoco not installed")
+    rc, _, err = eval_json("planar_2r_rotors", "--engine", "mujoco", "--q", "0,0", "--rotor-model", "full")
+    assert rc == 2 and "cannot represent rotor model 'full'" in err and len(err.strip().splitlines()) == 1
+
+
+def test_full_rotor_model_where_the_engine_has_it():
+    if "pinocchio" not in available_engines():
+        pytest.skip("pinocchio not installed")
+    args = ("planar_2r_rotors", "--q", "0.3,0.7", "--quantities", "M", "--rotor-model", "full")
+    _, pin_full, _ = eval_json(*args, "--engine", "pinocchio")
+    _, ref_full, _ = eval_json(*args, "--engine", "refmodel")
+    np.testing.assert_allclose(pin_full["M"], ref_full["M"], rtol=1e-12)
+    # the book's b_12 = ... + k_r2 I_m2 = 100 * 0.01 shows up as the full-minus-armature difference
+    _, ref_arm, _ = eval_json(*args[:-1], "armature", "--engine", "refmodel")
+    assert np.isclose(np.array(ref_full["M"])[0, 1] - np.array(ref_arm["M"])[0, 1], 1.0)
+
+
+def test_missing_engine_package_names_the_pip_extra(monkeypatch):
+    real = registry.importlib.util.find_spec
+    monkeypatch.setattr(registry.importlib.util, "find_spec", lambda name, *a: None if name == "mujoco"
+                        else real(name, *a))
+    with pytest.raises(EngineNotAvailable, match=r"pip install 'robocheck\[mujoco\]'"):
+        make_engine("mujoco", resolve_robot("planar_2r"))
+    assert "mujoco" not in available_engines()
+
+
+def test_third_party_engine_as_module_attribute():
+    robot = resolve_robot("planar_2r")
+    engine = make_engine("adapters.refmodel_:RefmodelEngine", robot)
+    np.testing.assert_allclose(engine.fk(np.zeros(2)), make_engine("refmodel", robot).fk(np.zeros(2)))
