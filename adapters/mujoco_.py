@@ -32,6 +32,10 @@ X_b,j = X_b,j-1 placement_j Jz(q_j) (design.md, "Conventions"):
   constraints would add forces), no actuators; the end-effector is a site on the last
   body at ``robot.ee``.
 
+With ``batched=True`` every method also accepts a batch (..., n) (``batched`` is then True
+and the cross-check hands it whole batches): the minimal pipeline per sample of
+:mod:`adapters.mujoco_batch`.
+
 The full textbook rotor model (coupling terms such as k_r2 I_m2 in b_12 of a planar 2R
 arm) cannot be represented: ``rotor_model="full"`` raises
 :class:`adapters.registry.UnsupportedRotorModel`. The Christoffel C(q, qd) is not in
@@ -162,8 +166,12 @@ class MujocoEngine:
     rotor_models = ("armature",)
     #: Quantities computed by the adapter from MuJoCo's outputs rather than read from it.
     derived = frozenset({"coriolis_matrix"})
+    #: True on an engine built with ``batched=True``: every method then accepts a batch.
+    batched = False
+    #: The constructor takes ``batched`` (see :func:`adapters.registry.make_engine`).
+    batch_option = True
 
-    def __init__(self, robot: Robot, rotor_model: str = "armature") -> None:
+    def __init__(self, robot: Robot, rotor_model: str = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
             raise UnsupportedRotorModel(
                 f"rotor_model: MuJoCo cannot represent rotor model {rotor_model!r}: its joint armature "
@@ -207,6 +215,11 @@ class MujocoEngine:
         p0 = np.asarray(robot.joints[0].placement, dtype=float)[:3, 3]
         #: potential of the rotor of joint 1 (fixed on the world, not in the MuJoCo model)
         self._U0 = -float(r1.mass) * float(p0 @ robot.gravity) if r1 is not None and r1.mass else 0.0
+        if batched:
+            from adapters import mujoco_batch
+
+            self.batched = True
+            self._batch = mujoco_batch.call
 
     # -- argument checks and pipeline stages -------------------------------------------
 
@@ -247,6 +260,8 @@ class MujocoEngine:
     # -- Engine protocol ---------------------------------------------------------------
 
     def fk(self, q: np.ndarray) -> np.ndarray:
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "fk", q)
         self._position(q)
         T = np.eye(4)
         T[:3, :3] = self.data.site_xmat[self.site].reshape(3, 3)
@@ -254,6 +269,8 @@ class MujocoEngine:
         return T
 
     def jacobian(self, q: np.ndarray) -> np.ndarray:
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "jacobian", q)
         self._position(q)
         jacp = np.zeros((3, self.model.nv))
         jacr = np.zeros((3, self.model.nv))
@@ -261,6 +278,8 @@ class MujocoEngine:
         return np.vstack([jacp, jacr])
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "mass_matrix", q)
         self._dynamics("mass_matrix")
         self._position(q)
         mujoco.mj_makeM(self.model, self.data)
@@ -269,12 +288,16 @@ class MujocoEngine:
         return M
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "bias", q, qd)
         self._dynamics("bias")
         qd = self._vec("qd", qd)
         self._position(q)
         return self._bias(qd)
 
     def gravity(self, q: np.ndarray) -> np.ndarray:
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "gravity", q)
         self._dynamics("gravity")
         self._position(q)
         return self._bias(np.zeros(self.robot.n))
@@ -285,6 +308,8 @@ class MujocoEngine:
         h(q, qd) = C(q, qd) qd is quadratic in qd with the Christoffel symbols c_ijk
         symmetric in j, k, so the central difference is exact (up to rounding).
         """
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "coriolis_matrix", q, qd)
         self._dynamics("coriolis_matrix")
         qd = self._vec("qd", qd)
         self._position(q)
@@ -304,6 +329,8 @@ class MujocoEngine:
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """mj_inverse: qfrc_inverse = M qacc + qfrc_bias - qfrc_passive (= + F_v qd); + F_s sgn(qd)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(qdd) > 1):
+            return self._batch(self, "inverse_dynamics", q, qd, qdd)
         self._dynamics("inverse_dynamics")
         d = self.data
         d.qpos[:] = self._vec("q", q)
@@ -315,6 +342,8 @@ class MujocoEngine:
 
     def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """mj_forward with qfrc_applied = tau - F_s sgn(qd): qacc = M^-1 (applied + passive - bias)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(tau) > 1):
+            return self._batch(self, "forward_dynamics", q, qd, tau)
         self._dynamics("forward_dynamics")
         d = self.data
         d.qpos[:] = self._vec("q", q)
@@ -329,6 +358,8 @@ class MujocoEngine:
 
     def static_torque(self, q: np.ndarray, wrench: np.ndarray) -> np.ndarray:
         """J^T gamma_e by mj_applyFT: force f and moment mu (base axes) at p_e on body n."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(wrench) > 1):
+            return self._batch(self, "static_torque", q, wrench)
         gamma = self._vec("wrench", wrench, 6)
         self._position(q)
         p_e = self.data.site_xpos[self.site].copy()
@@ -338,6 +369,8 @@ class MujocoEngine:
 
     def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float:
         """mj_energyVel: T = 1/2 qd^T M qd (M includes the armature)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "kinetic_energy", q, qd)
         self._dynamics("kinetic_energy")
         qd = self._vec("qd", qd)
         self._position(q)
@@ -350,6 +383,8 @@ class MujocoEngine:
 
     def potential_energy(self, q: np.ndarray) -> float:
         """mj_energyPos: U = -sum m g0^T p_c over bodies 1..n, plus the rotor of joint 1 (constant)."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "potential_energy", q)
         self._dynamics("potential_energy")
         self._position(q)
         mujoco.mj_energyPos(self.model, self.data)

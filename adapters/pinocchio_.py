@@ -58,7 +58,10 @@ tests in ``tests/test_pinocchio_adapter.py``):
   :meth:`PinocchioEngine.coriolis_matrix`).
 
 One configuration per call (arrays of shape (n,)); the engine owns one ``pin.Data`` and is
-therefore not thread-safe.
+therefore not thread-safe. With ``batched=True`` every method also accepts a batch (..., n)
+(``batched`` is then True, and the cross-check hands it whole batches): see
+:mod:`adapters.pinocchio_batch` (rneaInParallel / abaInParallel with a ModelPool, bare
+per-sample calls otherwise).
 """
 
 from __future__ import annotations
@@ -129,8 +132,12 @@ class PinocchioEngine:
 
     name = "pinocchio"
     rotor_models = ("armature", "full")
+    #: True on an engine built with ``batched=True``: every method then accepts a batch.
+    batched = False
+    #: The constructor takes ``batched`` (see :func:`adapters.registry.make_engine`).
+    batch_option = True
 
-    def __init__(self, robot: Robot, rotor_model: PinRotorModel = "armature") -> None:
+    def __init__(self, robot: Robot, rotor_model: PinRotorModel = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
             raise UnsupportedRotorModel(
                 f"rotor_model: engine 'pinocchio' supports {', '.join(self.rotor_models)}, got {rotor_model!r}"
@@ -180,6 +187,11 @@ class PinocchioEngine:
             self.model = model
             self.data = model.createData()
             self._base_data = self._base_model.createData()
+        if batched:
+            from adapters import pinocchio_batch
+
+            self.batched = True
+            self._batch = pinocchio_batch.call
 
     def _add_rotor_bodies(self, model: pin.Model) -> pin.Model:
         """Full rotor model: rotor i = body I_m z z^T on body i-1 at joint i, mimicking joint i by k_r."""
@@ -212,6 +224,8 @@ class PinocchioEngine:
     # ------------------------------------------------------------------ kinematics
     def fk(self, q: ArrayLike) -> NDArray:
         """End-effector pose T_e^b (4, 4): ``data.oMf[ee]`` after framesForwardKinematics."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "fk", q)
         q = self._vec("q", q)
         with _translate("framesForwardKinematics"):
             pin.framesForwardKinematics(self.model, self.data, q)
@@ -219,15 +233,19 @@ class PinocchioEngine:
 
     def jacobian(self, q: ArrayLike) -> NDArray:
         """[J_P; J_O] (6, n) of the end-effector origin in base axes (LOCAL_WORLD_ALIGNED)."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "jacobian", q)
         q = self._vec("q", q)
         with _translate("computeFrameJacobian"):
-            return np.array(
-                pin.computeFrameJacobian(self.model, self.data, q, self.ee_frame, pin.LOCAL_WORLD_ALIGNED)
-            )
+            J = pin.computeFrameJacobian(self.model, self.data, q, self.ee_frame, pin.LOCAL_WORLD_ALIGNED)
+        # eigenpy turns a 6x1 matrix into a vector of shape (6,): keep (6, n) for n = 1 too
+        return np.array(J).reshape(6, self.robot.n)
 
     # ------------------------------------------------------------------ dynamics
     def mass_matrix(self, q: ArrayLike) -> NDArray:
         """B(q) (n, n) from crba, rebuilt symmetric from its upper triangle."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "mass_matrix", q)
         q = self._vec("q", q)
         with _translate("crba"):
             M = np.array(pin.crba(self.model, self.data, q))
@@ -235,12 +253,16 @@ class PinocchioEngine:
 
     def bias(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
         """C(q, qd) qd + g(q) (n,): nonLinearEffects (no friction)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "bias", q, qd)
         q, qd = self._vec("q", q), self._vec("qd", qd)
         with _translate("nonLinearEffects"):
             return np.array(pin.nonLinearEffects(self.model, self.data, q, qd))
 
     def gravity(self, q: ArrayLike) -> NDArray:
         """g(q) = (dU/dq)^T (n,): computeGeneralizedGravity."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "gravity", q)
         q = self._vec("q", q)
         with _translate("computeGeneralizedGravity"):
             return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
@@ -256,6 +278,8 @@ class PinocchioEngine:
 
         exactly (up to rounding; s = max(1, |qd|_inf)).
         """
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "coriolis_matrix", q, qd)
         q, qd = self._vec("q", q), self._vec("qd", qd)
         if not self._mimic:
             with _translate("computeCoriolisMatrix"):
@@ -274,6 +298,8 @@ class PinocchioEngine:
 
     def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> NDArray:
         """tau = B qdd + C qd + g (rnea) + F_v qd + F_s sgn(qd) (added here), (n,)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(qdd) > 1):
+            return self._batch(self, "inverse_dynamics", q, qd, qdd)
         q, qd, qdd = self._vec("q", q), self._vec("qd", qd), self._vec("qdd", qdd)
         with _translate("rnea"):
             tau = np.array(pin.rnea(self.model, self.data, q, qd, qdd))
@@ -281,6 +307,8 @@ class PinocchioEngine:
 
     def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> NDArray:
         """qdd = B^-1 (tau - F_v qd - F_s sgn(qd) - C qd - g): aba (full rotor model: crba + solve)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(tau) > 1):
+            return self._batch(self, "forward_dynamics", q, qd, tau)
         q, qd, tau = self._vec("q", q), self._vec("qd", qd), self._vec("tau", tau)
         rhs = tau - self._friction(qd)
         if not self._mimic:
@@ -296,6 +324,8 @@ class PinocchioEngine:
 
     def static_torque(self, q: ArrayLike, wrench: ArrayLike) -> NDArray:
         """tau = J^T gamma_e (n,): computeStaticTorque with the reaction -gamma_e, minus g(q)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(wrench) > 1):
+            return self._batch(self, "static_torque", q, wrench)
         q = self._vec("q", q)
         gamma = as_batch("wrench", wrench, (6,))
         if gamma.ndim != 1:
@@ -314,6 +344,8 @@ class PinocchioEngine:
 
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
         """T = 1/2 qd^T B qd: computeKineticEnergy (armature included by Pinocchio 4.1)."""
+        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
+            return self._batch(self, "kinetic_energy", q, qd)
         q, qd = self._vec("q", q), self._vec("qd", qd)
         if not self._mimic:
             with _translate("computeKineticEnergy"):
@@ -324,6 +356,8 @@ class PinocchioEngine:
 
     def potential_energy(self, q: ArrayLike) -> float:
         """U(q) = -sum m g0^T p_c: computePotentialEnergy, plus the base rotor's constant term."""
+        if self.batched and np.ndim(q) > 1:
+            return self._batch(self, "potential_energy", q)
         q = self._vec("q", q)
         with _translate("computePotentialEnergy"):
             return float(pin.computePotentialEnergy(self._base_model, self._base_data, q)) + self._U0

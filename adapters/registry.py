@@ -59,8 +59,12 @@ def engine_factory(spec: str) -> Callable[..., object]:
         raise UnknownEngine(f"engine: module {module!r} has no attribute {attr!r}") from e
 
 
-def make_engine(spec: str, robot: Robot, rotor_model: str | None = None) -> object:
+def make_engine(spec: str, robot: Robot, rotor_model: str | None = None, *, batched: bool = False) -> object:
     """Build the engine ``spec`` for ``robot``, optionally in a given rotor model.
+
+    ``batched=True`` asks for an engine whose methods accept whole batches (the engines
+    that offer it declare ``batch_option = True`` and take a ``batched`` keyword; others
+    are built as usual and evaluated one sample at a time).
 
     An engine declares the rotor models it can represent in ``rotor_models`` (and then takes
     a ``rotor_model`` keyword); one that declares none is taken to model rotors as armature
@@ -68,8 +72,9 @@ def make_engine(spec: str, robot: Robot, rotor_model: str | None = None) -> obje
     represent is an :class:`UnsupportedRotorModel` error (exit code 2 in the CLI).
     """
     factory = engine_factory(spec)
+    options = {"batched": True} if batched and getattr(factory, "batch_option", False) else {}
     if rotor_model is None:
-        return factory(robot)
+        return factory(robot, **options)
     declared = getattr(factory, "rotor_models", None)
     supported = declared if declared is not None else ("armature",)
     if rotor_model not in supported:
@@ -78,4 +83,4 @@ def make_engine(spec: str, robot: Robot, rotor_model: str | None = None) -> obje
             f"(it supports: {', '.join(supported)})"
         )
     # an engine that declares no rotor models is taken to be armature-only and built as is
-    return factory(robot, rotor_model=rotor_model) if declared is not None else factory(robot)
+    return factory(robot, rotor_model=rotor_model, **options) if declared is not None else factory(robot, **options)

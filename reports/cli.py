@@ -40,6 +40,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="rotor model the engines are compared in (default armature)")
     run.add_argument("--out", default="robocheck-report", help="output folder (default ./robocheck-report)")
     run.add_argument("--resume", action="store_true", help="complete an interrupted run in --out")
+    run.add_argument("--properties", action="store_true",
+                     help="also run the property suite (cases.properties) on the engines and report it")
+    run.add_argument("--properties-profile", default="ci", choices=("dev", "ci", "thorough"),
+                     help="Hypothesis profile of the property suite: dev 20, ci 200 (default), thorough 10000 "
+                          "examples per property and engine")
 
     ev = sub.add_parser("eval", help="one robot, one engine, one configuration: JSON out")
     ev.add_argument("robot", help="bundled robot name or path to a .toml/.urdf file")
@@ -125,10 +130,20 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     settings = settings_from(split(args.robots), split(args.engines), args.n, args.seed, split(args.quantities),
                              args.tol, args.rotor_model)
+    if args.properties:
+        from reports.properties import check_available
+
+        check_available()  # before anything is written (exit 2)
     out = Path(args.out)
-    summary = run(settings, out, resume=args.resume)
+    summary = run(settings, out, resume=args.resume, properties=args.properties_profile if args.properties else None)
     print_summary(summary, out)
-    return 0 if not summary["discrepancies"] and not summary["errors"] else 1
+    props_failed = False
+    if args.properties:
+        from reports.properties import failed, print_properties
+
+        print_properties(summary["properties"])
+        props_failed = failed(summary["properties"])
+    return 0 if not summary["discrepancies"] and not summary["errors"] and not props_failed else 1
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -148,7 +148,7 @@ def crosscheck_robot(
     scales = tp.robot_scales(robot)
     M_ref = ref["M"].values if "M" in ref else evaluate(ref_engine, "M", states).values
     cond = np.linalg.cond(M_ref) if M_ref is not None else None
-    rows: list[dict[str, Any]] = []
+    rows: list[pd.DataFrame] = []
     results: dict[str, dict[str, Evaluation]] = {}
     for name, engine in engines.items():
         results[name] = {}
@@ -158,7 +158,7 @@ def crosscheck_robot(
             rows += _rows(label, name, quantity, ev, ref[quantity], scales, cond, seed, tol)
     if rotor_model == "armature" and any(j.rotor is not None and j.rotor.inertia for j in robot.joints):
         rows += _rotor_rows(robot, label, states, ref, scales, seed, quantities)
-    df = pd.DataFrame(rows, columns=COLUMNS)
+    df = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=COLUMNS)
     result = RobotResult(robot, label, df, ref, results)
     if localise:
         from reports.localise import localise_engine
@@ -170,46 +170,58 @@ def crosscheck_robot(
     return result
 
 
+def _frame(base: dict[str, Any], quantity: str, err: np.ndarray, scale: float, tol: np.ndarray | float,
+           verdict: np.ndarray | str, errors: dict[int, str] | None = None) -> pd.DataFrame:
+    """One row per sample (columns of COLUMNS), built column-wise (a dict per row is ~20x slower)."""
+    n = len(err)
+    err = np.asarray(err, dtype=float)
+    message = np.full(n, "", dtype=object)
+    verdicts = np.array(np.broadcast_to(np.asarray(verdict, dtype=object), (n,)))
+    for k, msg in (errors or {}).items():
+        verdicts[k], message[k] = tp.ERROR, msg
+    return pd.DataFrame({"robot": base["robot"], "engine": base["engine"], "quantity": quantity,
+                         "sample": np.arange(n), "abs_err": err, "rel_err": err / scale,
+                         "tol": np.broadcast_to(np.asarray(tol, dtype=float), (n,)), "verdict": verdicts,
+                         "seed": base["seed"], "message": message}, columns=COLUMNS)
+
+
 def _rows(label: str, engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: tp.RobotScales,
-          cond: np.ndarray | None, seed: int, base_tol: float = tp.TOL) -> list[dict[str, Any]]:
+          cond: np.ndarray | None, seed: int, base_tol: float = tp.TOL) -> list[pd.DataFrame]:
     base = {"robot": label, "engine": engine, "seed": seed}
     subs = ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
     if ev.values is None or ref.values is None:
         status = ev.status if ev.values is None else ref.status
         msg = ev.message if ev.values is None else f"reference: {ref.message}"
-        return [{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
-                 "verdict": status, "message": msg} for s in subs]
+        return [pd.DataFrame([{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan,
+                               "tol": np.nan, "verdict": status, "message": msg} for s in subs], columns=COLUMNS)]
     if ev.values.shape != ref.values.shape:
-        return [{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
-                 "verdict": tp.DISCREPANCY, "message": f"shape {ev.values.shape[1:]}, "
-                 f"expected {ref.values.shape[1:]}"} for s in subs]
+        return [pd.DataFrame([{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan,
+                               "tol": np.nan, "verdict": tp.DISCREPANCY, "message": f"shape {ev.values.shape[1:]}, "
+                               f"expected {ref.values.shape[1:]}"} for s in subs], columns=COLUMNS)]
     out = []
     for sub, err in errors_of(quantity, ref.values, ev.values).items():
         scale = _scale(sub, ref.values, scales)
-        for k, e in enumerate(err):
-            tol = base_tol * (float(cond[k]) if quantity == "qdd" and cond is not None else 1.0)
-            rel = float(e) / scale
-            row = {**base, "quantity": sub, "sample": k, "abs_err": float(e), "rel_err": rel, "tol": tol,
-                   "verdict": tp.verdict(rel, tol), "message": ""}
-            if k in ev.errors:
-                row.update(verdict=tp.ERROR, message=ev.errors[k])
-            out.append(row)
+        tol = base_tol * np.asarray(cond, dtype=float) if quantity == "qdd" and cond is not None else base_tol
+        rel = np.asarray(err, dtype=float) / scale
+        with np.errstate(invalid="ignore"):
+            verdict = np.where(np.isfinite(rel) & (rel <= tol), tp.AGREES, tp.DISCREPANCY)  # tp.verdict, vectorised
+        out.append(_frame(base, sub, err, scale, tol, verdict.astype(object), ev.errors))
     return out
 
 
 def _rotor_rows(robot: Robot, label: str, states: States, ref: dict[str, Evaluation], scales: tp.RobotScales,
-                seed: int, quantities: tuple[str, ...]) -> list[dict[str, Any]]:
+                seed: int, quantities: tuple[str, ...]) -> list[pd.DataFrame]:
     """Size of the full rotor model minus the armature model (a declared modelling difference)."""
     full = RefmodelEngine(robot, "full")
     out = []
+    base = {"robot": label, "engine": "refmodel", "seed": seed}
     for quantity in (q for q in ROTOR_SENSITIVE if q in quantities):
         ev = evaluate(full, quantity, states)
         if ev.values is None or ref[quantity].values is None:
             continue
         err = errors_of(quantity, ref[quantity].values, ev.values)[quantity]
         scale = _scale(quantity, ref[quantity].values, scales)
-        out += [{"robot": label, "engine": "refmodel", "quantity": quantity, "sample": k, "abs_err": float(e),
-                 "rel_err": float(e) / scale, "tol": np.nan, "verdict": tp.MODELLING, "seed": seed,
-                 "message": "full rotor model (textbook coupling) minus armature model diag(k_r^2 I_m)"}
-                for k, e in enumerate(err)]
+        frame = _frame(base, quantity, err, scale, np.nan, tp.MODELLING)
+        frame["message"] = "full rotor model (textbook coupling) minus armature model diag(k_r^2 I_m)"
+        out.append(frame)
     return out

@@ -1,12 +1,19 @@
-"""The HTML report of a run: self-contained (CSS written beside the page), autoescaped.
+"""The HTML report of a run: index.html, one robot-<slug>.html per robot, assets beside them.
 
-Index: the matrix robots x quantities x engines coloured by verdict with the worst
-relative error in each cell, the run's settings, engine versions, seed and duration,
-and per robot the localisation of every discrepancy.
+Self-contained and offline: report.css and report.js are written into the output folder
+(no CDN, no external library); every page reads fully without JavaScript, which only adds
+sorting, filtering and the "reproduce any row" form. Jinja2 with autoescaping on: robot
+names, file names and messages are data, never markup. Pages are lists of sections
+(:mod:`reports.sections`); the data they share is one :class:`Report` built here from the
+results table and the summary of :func:`reports.run.assemble`.
 """
 
 from __future__ import annotations
 
+import datetime as dt
+import os
+import re
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -15,35 +22,173 @@ import pandas as pd
 
 from reports import tolerances as tp
 
+#: Display order of the quantities (fk is split into position and rotation).
+QUANTITY_ORDER = ("fk_pos", "fk_rot", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U")
 CSS_CLASS = {tp.AGREES: "ok", tp.DISCREPANCY: "bad", tp.ERROR: "err", tp.MODELLING: "mod",
              tp.NOT_AVAILABLE: "na"}
+ASSETS = ("report.css", "report.js")
+REFERENCE = "refmodel"
 
 
-def _env() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.PackageLoader("reports", "templates"),
-                              autoescape=jinja2.select_autoescape(["html", "xml"]), undefined=jinja2.StrictUndefined)
+@dataclass
+class RobotInfo:
+    """One robot of the run: its label (the rows' ``robot``), spec (as given), page and notes."""
+
+    index: int
+    label: str
+    spec: str
+    slug: str
+    notes: dict[str, Any]
+    robot: Any = None  # refmodel.robot.Robot, None when it cannot be loaded
+    load_error: str = ""
+
+    @property
+    def page(self) -> str:
+        return f"robot-{self.slug}.html"
+
+    @property
+    def command_spec(self) -> str:
+        """The robot argument of a reproducing command: the bundled name, or the file's absolute path."""
+        from cases.catalog import case_names
+
+        return self.spec if self.spec in case_names() else str(Path(self.spec).resolve())
+
+
+@dataclass
+class Report:
+    """Everything the pages show, computed once."""
+
+    out: Path
+    df: pd.DataFrame
+    summary: dict[str, Any]
+    robots: list[RobotInfo]
+    engines: list[str]
+    quantities: list[str]
+    grid: dict[tuple[str, str, str], dict[str, Any]]
+    modelling_quantities: list[str]
+    generated: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"))
+
+    @property
+    def settings(self) -> dict[str, Any]:
+        return self.summary["settings"]
+
+    def cell(self, robot: str, engine: str, quantity: str) -> dict[str, Any] | None:
+        return self.grid.get((robot, engine, quantity))
+
+    def problems(self) -> list[dict[str, Any]]:
+        """One entry per (robot, engine) with discrepant or failed cells, with the localised causes."""
+        out = []
+        for info in self.robots:
+            if info.notes.get("error"):
+                out.append({"robot": info, "engine": "(robot)", "quantities": [], "verdict": tp.ERROR,
+                            "causes": [info.notes["error"]]})
+            for engine in self.engines:
+                cells = [self.cell(info.label, engine, q) for q in self.quantities]
+                bad = [c for c in cells if c and c["verdict"] in (tp.DISCREPANCY, tp.ERROR)]
+                if not bad:
+                    continue
+                findings = info.notes.get("localisation", {}).get(engine, [])
+                causes = [f["cause"] + (f" ({f['parameter']})" if f.get("parameter") else "") for f in findings]
+                if not causes:
+                    causes = sorted({c["message"] for c in bad if c["message"]})[:3]
+                verdict = tp.DISCREPANCY if any(c["verdict"] == tp.DISCREPANCY for c in bad) else tp.ERROR
+                out.append({"robot": info, "engine": engine, "quantities": [c["quantity"] for c in bad],
+                            "verdict": verdict, "causes": causes})
+        return out
+
+    def robot_verdict(self, info: RobotInfo, engine: str) -> str:
+        """The worst verdict of a robot x engine over the quantities."""
+        if info.notes.get("error"):
+            return tp.ERROR
+        verdicts = {c["verdict"] for q in self.quantities if (c := self.cell(info.label, engine, q))}
+        from reports.run import VERDICT_ORDER
+
+        return next((v for v in VERDICT_ORDER if v in verdicts), tp.NOT_AVAILABLE)
+
+
+def slugify(label: str, taken: set[str]) -> str:
+    """A file-name-safe, unique slug ([a-z0-9-], at most 48 characters) of any robot label."""
+    base = re.sub(r"[^a-z0-9]+", "-", label.lower()).strip("-")[:48].strip("-") or "robot"
+    slug, k = base, 2
+    while slug in taken:
+        slug, k = f"{base}-{k}", k + 1
+    taken.add(slug)
+    return slug
+
+
+def _load(spec: str) -> tuple[Any, str]:
+    from cases.catalog import resolve_robot
+
+    try:
+        return resolve_robot(spec), ""
+    except Exception as e:  # a robot that failed in the run fails here too: shown, not raised
+        return None, f"{type(e).__name__}: {e}".splitlines()[0]
+
+
+def build_report(out: Path, df: pd.DataFrame, summary: dict[str, Any]) -> Report:
+    """Collect the pages' data from the results table and the summary."""
+    cells = summary["cells"]
+    specs = list(summary["settings"]["robots"])
+    notes = list(summary.get("robot_notes", []))
+    taken: set[str] = set()
+    robots = []
+    for i, spec in enumerate(specs):
+        note = notes[i] if i < len(notes) else {"robot": spec}
+        robot, err = _load(spec)
+        robots.append(RobotInfo(i, str(note.get("robot", spec)), spec, slugify(str(note.get("robot", spec)), taken),
+                                note, robot, err))
+    present = {c["quantity"] for c in cells}
+    engines = list(dict.fromkeys([*summary["settings"]["engines"]]))
+    grid = {(c["robot"], c["engine"], c["quantity"]): c for c in cells}
+    modelling = [q for q in QUANTITY_ORDER if any(c["quantity"] == q and c["verdict"] == tp.MODELLING
+                                                  for c in cells)]
+    return Report(out, df, summary, robots, [e for e in engines if e != REFERENCE],
+                  [q for q in QUANTITY_ORDER if q in present], grid, modelling)
+
+
+def sci(x: float | None, digits: int = 0) -> str:
+    """Compact scientific notation (3e-15, 2.79e-1), plain between 1 and 1000 (11.7), 0, inf, or a dash."""
+    if x is None or x != x:
+        return "\u2013"
+    if x == 0:
+        return "0"
+    if x == float("inf"):
+        return "inf"
+    if digits and 1 <= abs(x) < 1000:
+        return f"{x:.{digits + 1}g}"
+    return f"{x:.{digits}e}".replace("e-0", "e-").replace("e+0", "e+").replace("e+", "e")
+
+
+def environment() -> jinja2.Environment:
+    env = jinja2.Environment(loader=jinja2.PackageLoader("reports", "templates"),
+                             autoescape=jinja2.select_autoescape(["html", "xml"]),
+                             undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
+    env.filters["sci"] = sci
+    env.globals["css"] = CSS_CLASS
+    return env
+
+
+def _write(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".part")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
 
 
 def render_report(out: Path, df: pd.DataFrame, summary: dict[str, Any]) -> Path:
-    """Write index.html and report.css into ``out``; returns the page's path."""
-    import os
+    """Write index.html, the robot pages and the assets into ``out``; returns the index's path."""
+    from reports.sections import render_index, render_robot_page
 
-    cells = summary["cells"]
-    robots = list(dict.fromkeys(c["robot"] for c in cells))
-    engines = list(dict.fromkeys(c["engine"] for c in cells if c["engine"] != "refmodel"))
-    quantities = [q for q in ("fk_pos", "fk_rot", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque",
-                              "T", "U") if any(c["quantity"] == q for c in cells)]
-    grid = {(c["robot"], c["engine"], c["quantity"]): c for c in cells}
-    modelling = [c for c in cells if c["verdict"] == tp.MODELLING]
-    env = _env()
-    html = env.get_template("index.html").render(
-        summary=summary, robots=robots, engines=engines, quantities=quantities, grid=grid,
-        css=CSS_CLASS, modelling=modelling, notes={n["robot"]: n for n in summary["robot_notes"]},
-    )
-    page = out / "index.html"
-    for name, text in (("report.css", (Path(__file__).parent / "templates" / "report.css").read_text()),
-                       ("index.html", html)):
-        tmp = out / (name + ".part")
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, out / name)
-    return page
+    report = build_report(out, df, summary)
+    env = environment()
+    templates = Path(__file__).parent / "templates"
+    for name in ASSETS:
+        _write(out / name, (templates / name).read_text(encoding="utf-8"))
+    pages = set()
+    for info in report.robots:
+        _write(out / info.page, render_robot_page(env, report, info))
+        pages.add(info.page)
+    for stale in out.glob("robot-*.html"):  # pages of an earlier run into the same folder
+        if stale.name not in pages:
+            stale.unlink()
+    _write(out / "index.html", render_index(env, report))
+    return out / "index.html"

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import sys
 import time
 from collections.abc import Callable
@@ -117,7 +118,7 @@ def check_one_robot(spec: str, settings: RunSettings) -> tuple[pd.DataFrame, dic
     engines, extra_rows, notes = {}, [], {"robot": label, "notes": list(robot.notes), "engines": {}}
     for name in settings.engines:
         try:
-            engines[name] = make_engine(name, robot, settings.rotor_model)
+            engines[name] = make_engine(name, robot, settings.rotor_model, batched=True)
             notes["engines"][name] = "built"
         except Exception as e:  # an engine failing to build is a result
             msg = f"{type(e).__name__}: {e}".splitlines()[0]
@@ -147,8 +148,16 @@ def _subquantities(quantities: tuple[str, ...]) -> list[str]:
     return [s for q in quantities for s in (("fk_pos", "fk_rot") if q == "fk" else (q,))]
 
 
-def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True) -> dict[str, Any]:
-    """Compute (or complete, with ``resume``) the run into ``out``; returns the summary."""
+def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True,
+        properties: str | None = None) -> dict[str, Any]:
+    """Compute (or complete, with ``resume``) the run into ``out``; returns the summary.
+
+    ``properties``: also run the property suite on the engines under this Hypothesis profile
+    (:func:`reports.properties.run_suite`; always re-run, also on ``resume``).
+    """
+    from reports.allocator import keep_freed_memory
+
+    keep_freed_memory()  # the batched reference's temporaries are reused, not page-faulted (docs/performance.md)
     out.mkdir(parents=True, exist_ok=True)
     parts = out / "parts"
     parts.mkdir(exist_ok=True)
@@ -182,7 +191,12 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
                                                                                           default=_json)))
         _atomic_write(stem.with_suffix(".csv"), lambda p, r=rows: r.to_csv(p, index=False))
     _progress(total, total, "done", t0)
-    return assemble(out, settings, duration=time.perf_counter() - t0, html=html)
+    props = None
+    if properties:
+        from reports.properties import run_suite
+
+        props = run_suite(settings.engines, out, properties)
+    return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props)
 
 
 def _json(o: Any) -> Any:
@@ -206,31 +220,80 @@ def load_parts(out: Path, settings: RunSettings) -> tuple[pd.DataFrame, list[dic
     return df, notes
 
 
+def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
+    """results.csv = the parts' rows in order under one header: the same text that writing the
+    loaded frame would give (the parts are written by the same writer), without formatting
+    every float a second time (~1 s per 100k rows)."""
+    with dest.open("wb") as fh:
+        if not settings.robots:
+            fh.write((",".join(COLUMNS) + "\n").encode())
+        for i in range(len(settings.robots)):
+            with (out / "parts" / f"{i:03d}.csv").open("rb") as part:
+                header = part.readline()
+                if i == 0:
+                    fh.write(header)
+                shutil.copyfileobj(part, fh)
+
+
 VERDICT_ORDER = [tp.ERROR, tp.DISCREPANCY, tp.MODELLING, tp.AGREES, tp.NOT_AVAILABLE]
 
 
 def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
     """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
+    if not len(df):
+        return []
+    # Column-wise over integer group ids (per-group pandas operations on string columns cost
+    # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
+    gid = df.groupby(["robot", "engine", "quantity"], sort=False).ngroup().to_numpy()
+    G = int(gid.max()) + 1
+    row = np.arange(len(df))
+    first = np.full(G, len(df))
+    np.minimum.at(first, gid, row)
+    verdicts = df.verdict.to_numpy(dtype=object)
+    codes, uniques = pd.factorize(verdicts)
+    rank = np.array([VERDICT_ORDER.index(v) if v in VERDICT_ORDER else len(VERDICT_ORDER) for v in uniques])[codes]
+    best = np.full(G, len(VERDICT_ORDER))
+    np.minimum.at(best, gid, rank)
+    rel = pd.to_numeric(df.rel_err, errors="coerce").to_numpy(dtype=float)
+    finite = ~np.isnan(rel)
+    order = np.lexsort((row, -np.where(finite, rel, -np.inf), gid))  # per group: largest rel first, then row
+    starts = np.flatnonzero(np.r_[True, np.diff(gid[order]) != 0])
+    worst = np.full(G, -1)
+    worst[gid[order[starts]]] = order[starts]
+    has_rel = np.bincount(gid, weights=finite, minlength=G) > 0
+    sample = df["sample"].to_numpy()
+    counts = {name: np.bincount(gid, weights=mask, minlength=G).astype(int) for name, mask in
+              (("samples", sample >= 0), ("discrepancies", verdicts == tp.DISCREPANCY),
+               ("errors", verdicts == tp.ERROR))}
+    messages = df.message.to_numpy(dtype=object)
+    codes, uniques = pd.factorize(messages)  # NaN -> -1
+    has_msg = (codes >= 0) & np.array([isinstance(m, str) and m != "" for m in uniques] + [False])[codes]
+    msg_row = np.full(G, len(df))
+    np.minimum.at(msg_row, gid[has_msg], row[has_msg])
+    robots, engines, quantities = (df[c].to_numpy(dtype=object) for c in ("robot", "engine", "quantity"))
     cells = []
-    for (robot, engine, quantity), g in df.groupby(["robot", "engine", "quantity"], sort=False):
-        verdicts = set(g.verdict)
-        verdict = next(v for v in VERDICT_ORDER if v in verdicts)
-        rel = pd.to_numeric(g.rel_err, errors="coerce")
-        worst_i = rel.idxmax() if rel.notna().any() else None
+    for g in range(G):
+        i, w = first[g], worst[g]
         cells.append({
-            "robot": robot, "engine": engine, "quantity": quantity, "verdict": verdict,
-            "worst_rel_err": None if worst_i is None else float(rel[worst_i]),
-            "worst_sample": None if worst_i is None else int(g.loc[worst_i, "sample"]),
-            "samples": int((g["sample"] >= 0).sum()),
-            "discrepancies": int((g.verdict == tp.DISCREPANCY).sum()),
-            "errors": int((g.verdict == tp.ERROR).sum()),
-            "message": next((m for m in g.message if isinstance(m, str) and m), ""),
+            "robot": robots[i], "engine": engines[i], "quantity": quantities[i],
+            "verdict": VERDICT_ORDER[best[g]] if best[g] < len(VERDICT_ORDER) else verdicts[i],
+            "worst_rel_err": float(rel[w]) if has_rel[g] else None,
+            "worst_sample": int(sample[w]) if has_rel[g] else None,
+            "samples": int(counts["samples"][g]),
+            "discrepancies": int(counts["discrepancies"][g]),
+            "errors": int(counts["errors"][g]),
+            "message": messages[msg_row[g]] if msg_row[g] < len(df) else "",
         })
     return cells
 
 
-def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True) -> dict[str, Any]:
-    """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts."""
+def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True,
+             properties: dict[str, Any] | None = None) -> dict[str, Any]:
+    """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts.
+
+    ``properties``: the property suite's results (:func:`reports.properties.run_suite`), kept
+    in the summary under ``properties`` and shown in the report.
+    """
     df, notes = load_parts(out, settings)
     cells = matrix(df)
     summary = {
@@ -246,7 +309,9 @@ def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = 
         "policy": {"tol": settings.tol, "floor": tp.FLOOR,
                    "qdd": "tol x cond(B) (solved quantity)", "scale": "max |X_ref| over the sweep, floored"},
     }
-    _atomic_write(out / "results.csv", lambda p: df.to_csv(p, index=False))
+    if properties is not None:
+        summary["properties"] = properties
+    _atomic_write(out / "results.csv", lambda p: _concatenate_parts(out, settings, p))
     _atomic_write(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=_json)))
     from reports.junit import junit_xml
 

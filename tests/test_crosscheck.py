@@ -93,3 +93,19 @@ def test_third_party_engine_as_module_attribute():
     robot = resolve_robot("planar_2r")
     engine = make_engine("adapters.refmodel_:RefmodelEngine", robot)
     np.testing.assert_allclose(engine.fk(np.zeros(2)), make_engine("refmodel", robot).fk(np.zeros(2)))
+
+
+@pytest.mark.parametrize("engine", available_engines())
+@pytest.mark.parametrize("kind", ["revolute", "prismatic"])
+def test_one_joint_robot_has_the_protocol_shapes(engine, kind):
+    """Regression: eigenpy returned the 6x1 Jacobian of a 1-DOF robot as a (6,) vector."""
+    from refmodel.robot import DHRow, Inertial, LinkSpec, robot_from_dh
+
+    robot = robot_from_dh("one", [DHRow(kind, 0.5, 0.3, 0.1, 0.2)],
+                          [LinkSpec("l", Inertial(1.0, np.array([-0.2, 0, 0]), np.diag([0.01, 0.02, 0.02])))])
+    e = make_engine(engine, robot, "armature")
+    q, qd, w = np.array([0.3]), np.array([0.7]), np.ones(6)
+    assert np.shape(e.fk(q)) == (4, 4)
+    assert np.shape(e.jacobian(q)) == (6, 1)
+    assert np.shape(e.mass_matrix(q)) == (1, 1) and np.shape(e.coriolis_matrix(q, qd)) == (1, 1)
+    assert np.shape(e.bias(q, qd)) == np.shape(e.gravity(q)) == np.shape(e.static_torque(q, w)) == (1,)

@@ -1,0 +1,41 @@
+"""Robots derived from a generated robot for the invariance properties (same DH table)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from refmodel.robot import LinkSpec, Robot, robot_from_dh
+
+
+def with_gravity(robot: Robot, g0: ArrayLike) -> Robot:
+    """The same robot under the gravitational acceleration ``g0`` (base axes, m/s^2)."""
+    return dataclasses.replace(robot, gravity=np.asarray(g0, dtype=float).copy())
+
+
+def link_specs(robot: Robot) -> list[LinkSpec]:
+    """The :class:`LinkSpec` of each link of a robot built by :func:`refmodel.robot.robot_from_dh`."""
+    return [LinkSpec(lk.name, lk.inertial, limits=j.limits, viscous_friction=j.viscous_friction,
+                     coulomb_friction=j.coulomb_friction, rotor=j.rotor)
+            for j, lk in zip(robot.joints, robot.links)]
+
+
+def rotated_about_gravity(robot: Robot, psi: float) -> Robot:
+    """The robot turned by ``psi`` rad about the world z axis: T_0^b' = Rz(psi) T_0^b.
+
+    The base pose (xyz, rpy) becomes (Rz(psi) xyz, (roll, pitch, yaw + psi)), since
+    Rz(psi) Rz(yaw) Ry(pitch) Rx(roll) = Rz(yaw + psi) Ry(pitch) Rx(roll). With g0 along z
+    every joint-space quantity is unchanged. Needs a DH/MDH robot.
+    """
+    if robot.dh is None or robot.convention not in ("dh", "mdh"):
+        raise ValueError(f"robot {robot.name!r}: rotated_about_gravity needs a DH/MDH robot")
+    xyz, rpy = robot.base_xyz_rpy if robot.base_xyz_rpy is not None else ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    c, s = math.cos(psi), math.sin(psi)
+    x, y, z = (float(v) for v in xyz)
+    base = ((c * x - s * y, s * x + c * y, z), (float(rpy[0]), float(rpy[1]), float(rpy[2]) + psi))
+    return robot_from_dh(robot.name, list(robot.dh), link_specs(robot), convention=robot.convention,  # type: ignore[arg-type]
+                         gravity=robot.gravity, base=base, tool=robot.tool_xyz_rpy, source=robot.source,
+                         kinematics_only=robot.kinematics_only)

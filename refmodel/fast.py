@@ -1,0 +1,195 @@
+"""The fast batched reference: the quantities of :mod:`refmodel.lagrange`, :mod:`refmodel.coriolis`,
+:mod:`refmodel.dynamics`, :mod:`refmodel.kinematics` and :mod:`refmodel.jacobians` by the
+recursive algorithms of :mod:`refmodel.recursive`, vectorised over the batch.
+
+Same signatures, conventions, units and shapes as the literal functions (``q`` of shape
+(..., n) gives B of shape (..., n, n)), same rotor models (``"full"`` and ``"armature"``,
+both exact here), and the same results to rounding (tests/test_fast_reference.py checks
+every function against the literal one to 1e-12 relative on random and bundled robots).
+The literal functions stay the textbook reference; these are what a large cross-check
+runs on. Complexity per sample: O(n) for fk, g, bias and tau; O(n^2) for J, B and C
+(against O(n^3) for the literal B and O(n^4) for the literal C).
+
+Batches are processed in chunks of :data:`CHUNK` samples (loops over joints, never over
+samples), which bounds the working memory to a few MB per chunk whatever the batch size.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from refmodel import recursive as rc
+from refmodel._arrays import as_batch
+from refmodel.kinematics import check_q
+from refmodel.lagrange import RotorModel, _check_rotor_model
+from refmodel.robot import Robot
+
+#: Samples per chunk: large enough that numpy's per-call overhead is amortised, small
+#: enough that a chunk's arrays stay in the CPU caches.
+CHUNK = 1024
+
+_CACHE: dict[tuple[int, str], tuple[Robot, rc.Chain]] = {}
+
+
+def chain_of(robot: Robot, rotor_model: RotorModel = "full") -> rc.Chain:
+    """The constants of ``robot`` for the recursive algorithms (cached per robot object)."""
+    _check_rotor_model(rotor_model)
+    key = (id(robot), rotor_model)
+    hit = _CACHE.get(key)
+    if hit is not None and hit[0] is robot:
+        return hit[1]
+    if len(_CACHE) >= 64:
+        _CACHE.pop(next(iter(_CACHE)))
+    ch = rc.chain(robot, rotor_model)
+    _CACHE[key] = (robot, ch)  # the robot is kept alive, so its id is not reused meanwhile
+    return ch
+
+
+def _run(arrays: list[NDArray], tail: tuple[int, ...], fn: Callable[..., NDArray]) -> NDArray:
+    """``fn(*chunks)`` over the flattened, broadcast batch, chunk by chunk; each chunk is
+    transposed to (n, N) (batch last); ``fn`` returns (N, *tail); result (..., *tail)."""
+    lead = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
+    flat = [np.broadcast_to(a, lead + a.shape[-1:]).reshape(-1, a.shape[-1]) for a in arrays]
+    total = flat[0].shape[0]
+    dtype = np.result_type(*flat, float)
+    out = np.empty((total,) + tail, dtype=dtype)
+    step = CHUNK
+    for start in range(0, total, step):
+        stop = min(start + step, total)
+        out[start:stop] = fn(*(np.ascontiguousarray(a[start:stop].T) for a in flat))
+    return out.reshape(lead + tail)
+
+
+def fk(robot: Robot, q: ArrayLike) -> NDArray:
+    """End-effector pose T_e^b(q), shape (..., 4, 4) (as :func:`refmodel.kinematics.fk`)."""
+    q = check_q(robot, q)
+    ch = chain_of(robot)
+
+    def one(qT: NDArray) -> NDArray:
+        ee = rc.frames(ch, qT).ee  # (4, 3, N)
+        T = np.zeros((qT.shape[1], 4, 4), dtype=ee.dtype)
+        T[:, :3, :] = np.moveaxis(ee, -1, 0).swapaxes(-1, -2)
+        T[:, 3, 3] = 1.0
+        return T
+
+    return _run([q], (4, 4), one)
+
+
+def jacobian(robot: Robot, q: ArrayLike) -> NDArray:
+    """Geometric Jacobian J(q) of p_e in base axes, shape (..., 6, n) (as :func:`refmodel.jacobians.jacobian`)."""
+    q = check_q(robot, q)
+    ch = chain_of(robot)
+    return _run([q], (6, robot.n), lambda qT: rc.jacobian_columns(ch, rc.frames(ch, qT)))
+
+
+def inertia_matrix(robot: Robot, q: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
+    """B(q) by the composite-rigid-body algorithm, shape (..., n, n) (as :func:`refmodel.lagrange.inertia_matrix`)."""
+    q = check_q(robot, q)
+    ch = chain_of(robot, rotor_model)
+
+    def one(qT: NDArray) -> NDArray:
+        F = rc.frames(ch, qT)
+        return rc.inertia_matrix(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F))
+
+    return _run([q], (robot.n, robot.n), one)
+
+
+def coriolis_matrix(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
+    """Christoffel C(q, qd), shape (..., n, n) (as :func:`refmodel.coriolis.coriolis_matrix`)."""
+    q, qd = check_q(robot, q), check_q(robot, qd, "qd")
+    ch = chain_of(robot, rotor_model)
+
+    def one(qT: NDArray, qdT: NDArray) -> NDArray:
+        F = rc.frames(ch, qT)
+        return rc.coriolis_matrix(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F), qdT)
+
+    return _run([q, qd], (robot.n, robot.n), one)
+
+
+def gravity(robot: Robot, q: ArrayLike) -> NDArray:
+    """g(q) = (dU/dq)^T, shape (..., n) (as :func:`refmodel.lagrange.gravity`)."""
+    q = check_q(robot, q)
+    ch = chain_of(robot)
+    return _run([q], (robot.n,), lambda qT: rc.gravity(ch, rc.frames(ch, qT)))
+
+
+def _rnea(robot: Robot, rotor_model: RotorModel, arrays: list[NDArray]) -> NDArray:
+    """RNEA on (q, qd) or (q, qd, qdd) batches (qdd missing: 0), shape (..., n)."""
+    ch = chain_of(robot, rotor_model)
+
+    def one(qT: NDArray, qdT: NDArray, qddT: NDArray | None = None) -> NDArray:
+        F = rc.frames(ch, qT)
+        return rc.rnea(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F), qdT, qddT)
+
+    return _run(arrays, (robot.n,), one)
+
+
+def bias(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
+    """C(q, qd) qd + g(q) by RNEA with qdd = 0, shape (..., n) (as :func:`refmodel.dynamics.bias`)."""
+    q, qd = check_q(robot, q), check_q(robot, qd, "qd")
+    return _rnea(robot, rotor_model, [q, qd])
+
+
+def friction(robot: Robot, qd: ArrayLike) -> NDArray:
+    """F_v qd + F_s sgn(qd), shape (..., n) (as :func:`refmodel.dynamics.friction`)."""
+    qd = check_q(robot, qd, "qd")
+    Fv = np.array([j.viscous_friction for j in robot.joints])
+    Fs = np.array([j.coulomb_friction for j in robot.joints])
+    return Fv * qd + Fs * np.sign(qd)
+
+
+def static_torque(robot: Robot, q: ArrayLike, gamma: ArrayLike) -> NDArray:
+    """tau = J^T(q) gamma_e, shape (..., n) (as :func:`refmodel.statics.static_torque`)."""
+    gamma = as_batch("gamma", gamma, (6,))
+    return np.einsum("...ij,...i->...j", jacobian(robot, q), gamma)
+
+
+def nonlinear_torque(robot: Robot, q: ArrayLike, qd: ArrayLike, h_e: ArrayLike | None = None,
+                     rotor_model: RotorModel = "full") -> NDArray:
+    """tau' = C qd + F_v qd + F_s sgn(qd) + g + J^T h_e, shape (..., n)."""
+    t = bias(robot, q, qd, rotor_model) + friction(robot, qd)
+    if h_e is not None:
+        t = t + static_torque(robot, q, as_batch("h_e", h_e, (6,)))
+    return t
+
+
+def inverse_dynamics(robot: Robot, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, h_e: ArrayLike | None = None,
+                     rotor_model: RotorModel = "full") -> NDArray:
+    """tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g + J^T h_e by RNEA, shape (..., n)."""
+    q, qd, qdd = check_q(robot, q), check_q(robot, qd, "qd"), check_q(robot, qdd, "qdd")
+    tau = _rnea(robot, rotor_model, [q, qd, qdd]) + friction(robot, qd)
+    if h_e is not None:
+        tau = tau + static_torque(robot, q, as_batch("h_e", h_e, (6,)))
+    return tau
+
+
+def forward_dynamics(robot: Robot, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, h_e: ArrayLike | None = None,
+                     rotor_model: RotorModel = "full") -> NDArray:
+    """qdd = B^-1 (tau - tau'), B by CRBA and tau' by RNEA, solved per sample, shape (..., n)."""
+    tau = check_q(robot, tau, "tau")
+    B = inertia_matrix(robot, q, rotor_model)
+    rhs = tau - nonlinear_torque(robot, q, qd, h_e, rotor_model)
+    return np.linalg.solve(B, rhs[..., None])[..., 0]
+
+
+def kinetic_energy(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
+    """T = 1/2 qd^T B(q) qd, shape (...)."""
+    qd = check_q(robot, qd, "qd")
+    return 0.5 * np.einsum("...i,...ij,...j->...", qd, inertia_matrix(robot, q, rotor_model), qd)
+
+
+def potential_energy(robot: Robot, q: ArrayLike) -> NDArray:
+    """U(q) = -sum (m_l g0^T p_l + m_m g0^T p_m), shape (...) (as :func:`refmodel.lagrange.potential_energy`)."""
+    q = check_q(robot, q)
+    ch = chain_of(robot)
+    r1 = robot.joints[0].rotor  # on the fixed base: constant, not in the augmented bodies
+    U0 = -(r1.mass if r1 is not None else 0.0) * float(np.asarray(robot.joints[0].placement)[:3, 3] @ robot.gravity)
+
+    def one(qT: NDArray) -> NDArray:
+        c = rc.centres_of_mass(ch, rc.frames(ch, qT))  # (n, 3, N)
+        return -np.einsum("k,kaN,a->N", ch.mass, c, ch.gravity) + U0
+
+    return _run([q], (), one)

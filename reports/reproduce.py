@@ -1,0 +1,69 @@
+"""Reproducing a row of ``results.csv``: its state and the ``robocheck eval`` command.
+
+The states of a run are :func:`refmodel.sampling.sample_states` ``(robot, N, seed)``, which
+is deterministic, so the state of row (robot, sample k) is recomputed from the run's
+settings: q, qd always; qdd for tau, tau for qdd, the wrench for static_torque. The command
+evaluates the row's quantity on the row's engine at that state, in the run's rotor model::
+
+    robocheck eval ROBOT --engine ENGINE --q ... --qd ... [--qdd|--tau|--wrench ...] --quantities Q --rotor-model R
+
+and the same with ``--engine refmodel`` gives the reference; the row's abs_err is the
+error of the first against the second (:func:`reports.crosscheck.errors_of`). Numbers
+are printed with ``repr`` (the shortest text that parses back to the same double), so the
+command evaluates the engine at exactly the sampled state.
+"""
+
+from __future__ import annotations
+
+import shlex
+from typing import Any
+
+import numpy as np
+
+from refmodel.sampling import States
+
+#: Extra state a (sub)quantity needs besides q and qd, as ``robocheck eval`` options.
+EXTRA = {"tau": "qdd", "qdd": "tau", "static_torque": "wrench"}
+
+
+def eval_quantity(quantity: str) -> str:
+    """The ``eval`` quantity of a results row (fk_pos and fk_rot both come from fk)."""
+    return "fk" if quantity in ("fk_pos", "fk_rot") else quantity
+
+
+def vector(x: np.ndarray) -> str:
+    """Comma-separated, exactly round-tripping decimal text of a vector."""
+    return ",".join(repr(float(v)) for v in np.asarray(x, dtype=float).ravel())
+
+
+def state_of(states: States, k: int, quantity: str) -> dict[str, np.ndarray]:
+    """The parts of sample ``k`` that ``quantity`` needs (q, qd, and at most one extra)."""
+    out = {"q": states.q[k], "qd": states.qd[k]}
+    extra = EXTRA.get(eval_quantity(quantity))
+    if extra:
+        out[extra] = getattr(states, extra)[k]
+    return out
+
+
+def eval_args(robot_spec: str, engine: str, quantity: str, state: dict[str, np.ndarray],
+              rotor_model: str) -> list[str]:
+    """The argument list of ``robocheck eval`` reproducing one row (without the program name)."""
+    args = ["eval", robot_spec, "--engine", engine]
+    for name, value in state.items():
+        text = vector(value)
+        # "--q=-0.1,..." rather than "--q -0.1,...": a leading minus must not read as an option
+        args.append(f"--{name}={text}" if text.startswith("-") else f"--{name}")
+        if not text.startswith("-"):
+            args.append(text)
+    args += ["--quantities", eval_quantity(quantity), "--rotor-model", rotor_model]
+    return args
+
+
+def command(robot_spec: str, engine: str, quantity: str, state: dict[str, np.ndarray], rotor_model: str) -> str:
+    """The shell command (arguments quoted for a POSIX shell) reproducing one row."""
+    return shlex.join(["robocheck", *eval_args(robot_spec, engine, quantity, state, rotor_model)])
+
+
+def states_json(states: States) -> dict[str, Any]:
+    """All states of a robot as lists (for the page's 'reproduce any row' form)."""
+    return {f: np.asarray(getattr(states, f)).tolist() for f in ("q", "qd", "qdd", "tau", "wrench")}

@@ -1,0 +1,136 @@
+// robocheck report: optional enhancements. Every page reads fully without this script.
+// - the matrix: a robot filter, "only rows with problems", click a column header to sort by it;
+// - copy buttons on commands;
+// - robot pages: the "reproduce any row" form, built from the states embedded in the page.
+"use strict";
+
+(function () {
+  function matrixControls() {
+    const table = document.querySelector("body.index-page table#matrix");
+    if (!table) return;
+    const body = table.tBodies[0];
+    const rows = Array.from(body.rows);
+    const bar = document.createElement("div");
+    bar.className = "filters";
+    const search = document.createElement("input");
+    search.type = "search";
+    search.placeholder = "filter robots\u2026";
+    search.setAttribute("aria-label", "filter robots");
+    const label = document.createElement("label");
+    const only = document.createElement("input");
+    only.type = "checkbox";
+    label.append(only, " only robots with problems");
+    const count = document.createElement("span");
+    count.className = "note";
+    bar.append(search, label, count);
+    table.parentElement.before(bar);
+
+    function apply() {
+      const needle = search.value.trim().toLowerCase();
+      let shown = 0;
+      for (const row of rows) {
+        const name = row.cells[0].textContent.toLowerCase();
+        const visible = (!needle || name.includes(needle)) && (!only.checked || row.classList.contains("row-bad"));
+        row.hidden = !visible;
+        if (visible) shown += 1;
+      }
+      count.textContent = shown + " of " + rows.length + " robots shown";
+    }
+    search.addEventListener("input", apply);
+    only.addEventListener("change", apply);
+    apply();
+
+    let sortedBy = null;
+    for (const th of table.tHead.querySelectorAll("th.sortable")) {
+      th.title = (th.title ? th.title + " \u2014 " : "") + "click to sort";
+      th.addEventListener("click", function () {
+        const col = Number(th.dataset.col);
+        const key = function (row) {
+          const cell = row.children[col];
+          if (col === 0) return row.cells[0].textContent.toLowerCase();
+          if (!cell) return Infinity; // a robot that could not be checked
+          const v = Number(cell.dataset.v);
+          return Number.isFinite(v) ? v : Infinity;
+        };
+        const reset = sortedBy === th;
+        const order = reset ? rows.slice() : rows.slice().sort(function (a, b) {
+          const ka = key(a), kb = key(b);
+          if (col === 0) return ka < kb ? -1 : ka > kb ? 1 : 0;
+          return kb - ka;
+        });
+        for (const h of table.tHead.querySelectorAll("th.sorted-desc")) h.classList.remove("sorted-desc");
+        sortedBy = reset ? null : th;
+        if (!reset) th.classList.add("sorted-desc");
+        for (const row of order) body.appendChild(row);
+      });
+    }
+  }
+
+  function copyButtons() {
+    if (!navigator.clipboard) return;
+    for (const pre of document.querySelectorAll("pre.cmd")) addCopy(pre);
+  }
+
+  function addCopy(pre) {
+    const button = document.createElement("button");
+    button.type = "button";
+    button.className = "copy";
+    button.textContent = "copy";
+    button.addEventListener("click", function () {
+      const text = pre.dataset.text || pre.textContent;
+      navigator.clipboard.writeText(text).then(
+        function () { button.textContent = "copied"; },
+        function () { button.textContent = "select and copy"; });
+    });
+    pre.before(button);
+  }
+
+  // The same quoting as Python's shlex.quote, and numbers that parse back to the same doubles.
+  function quote(s) {
+    if (s === "") return "''";
+    return /^[\w@%+=:,./-]+$/.test(s) ? s : "'" + s.replace(/'/g, "'\"'\"'") + "'";
+  }
+  function num(x) {
+    return Object.is(x, -0) ? "-0.0" : String(x);
+  }
+
+  function reproduceForm() {
+    const form = document.getElementById("repro");
+    const script = document.getElementById("repro-data");
+    if (!form || !script) return;
+    const data = JSON.parse(script.textContent);
+    const out = document.getElementById("repro-cmd");
+    function update() {
+      const engine = form.elements.engine.value;
+      const quantity = form.elements.quantity.value;
+      const n = data.states.q.length;
+      let k = Math.trunc(Number(form.elements.sample.value));
+      if (!Number.isFinite(k) || k < 0) k = 0;
+      if (k > n - 1) k = n - 1;
+      const q = quantity === "fk_pos" || quantity === "fk_rot" ? "fk" : quantity;
+      const parts = ["robocheck", "eval", quote(data.robot), "--engine", quote(engine)];
+      const names = ["q", "qd"];
+      if (data.extra[q]) names.push(data.extra[q]);
+      for (const name of names) {
+        const text = data.states[name][k].map(num).join(",");
+        if (text.startsWith("-")) parts.push(quote("--" + name + "=" + text));
+        else parts.push("--" + name, quote(text));
+      }
+      parts.push("--quantities", q, "--rotor-model", quote(data.rotor_model));
+      out.textContent = parts.join(" ");
+    }
+    form.addEventListener("input", update);
+    form.addEventListener("change", update);
+    form.addEventListener("submit", function (e) { e.preventDefault(); });
+    form.hidden = false;
+    update();
+  }
+
+  function init() {
+    matrixControls();
+    copyButtons();
+    reproduceForm();
+  }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", init);
+  else init();
+})();
