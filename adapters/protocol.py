@@ -15,6 +15,21 @@ import numpy as np
 
 from refmodel.robot import Robot
 
+#: Each quantity of the protocol -> (engine method, the state fields it takes).
+QUANTITY_METHODS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "fk": ("fk", ("q",)),
+    "J": ("jacobian", ("q",)),
+    "M": ("mass_matrix", ("q",)),
+    "C": ("coriolis_matrix", ("q", "qd")),
+    "bias": ("bias", ("q", "qd")),
+    "g": ("gravity", ("q",)),
+    "tau": ("inverse_dynamics", ("q", "qd", "qdd")),
+    "qdd": ("forward_dynamics", ("q", "qd", "tau")),
+    "static_torque": ("static_torque", ("q", "wrench")),
+    "T": ("kinetic_energy", ("q", "qd")),
+    "U": ("potential_energy", ("q",)),
+}
+
 
 @runtime_checkable
 class Engine(Protocol):

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from adapters.protocol import QUANTITY_METHODS
 from adapters.refmodel_ import RefmodelEngine
 from refmodel.lagrange import RotorModel
 from refmodel.robot import Robot
@@ -24,19 +25,7 @@ from refmodel.sampling import States
 from reports import tolerances as tp
 
 #: quantity -> (engine method, state fields it takes). fk splits into fk_pos and fk_rot.
-QUANTITIES: dict[str, tuple[str, tuple[str, ...]]] = {
-    "fk": ("fk", ("q",)),
-    "J": ("jacobian", ("q",)),
-    "M": ("mass_matrix", ("q",)),
-    "C": ("coriolis_matrix", ("q", "qd")),
-    "bias": ("bias", ("q", "qd")),
-    "g": ("gravity", ("q",)),
-    "tau": ("inverse_dynamics", ("q", "qd", "qdd")),
-    "qdd": ("forward_dynamics", ("q", "qd", "tau")),
-    "static_torque": ("static_torque", ("q", "wrench")),
-    "T": ("kinetic_energy", ("q", "qd")),
-    "U": ("potential_energy", ("q",)),
-}
+QUANTITIES = QUANTITY_METHODS
 ALL_QUANTITIES = tuple(QUANTITIES)
 #: Quantities that change between the full and the armature rotor model.
 ROTOR_SENSITIVE = ("M", "C", "bias", "tau", "qdd", "T")

@@ -13,22 +13,10 @@ from typing import Any
 
 import numpy as np
 
+from adapters.protocol import QUANTITY_METHODS
 from reports.vectors import UsageError
 
-# quantity -> (engine method, the state arguments it takes)
-QUANTITIES: dict[str, tuple[str, tuple[str, ...]]] = {
-    "fk": ("fk", ("q",)),
-    "J": ("jacobian", ("q",)),
-    "M": ("mass_matrix", ("q",)),
-    "C": ("coriolis_matrix", ("q", "qd")),
-    "bias": ("bias", ("q", "qd")),
-    "g": ("gravity", ("q",)),
-    "tau": ("inverse_dynamics", ("q", "qd", "qdd")),
-    "qdd": ("forward_dynamics", ("q", "qd", "tau")),
-    "static_torque": ("static_torque", ("q", "wrench")),
-    "T": ("kinetic_energy", ("q", "qd")),
-    "U": ("potential_energy", ("q",)),
-}
+QUANTITIES = QUANTITY_METHODS
 DEFAULT_QUANTITIES = ("fk", "J")
 
 
