@@ -4,7 +4,11 @@ Every strategy builds valid data *by construction* (no filtering) and returns re
 objects: :func:`robots` gives a :class:`refmodel.robot.Robot` built from a random standard
 or modified DH table (so it can be written back as a TOML robot file with
 :func:`refmodel.robot_toml.save_robot_toml`), :func:`states` a :class:`State`
-(q, qd, qdd, tau, wrench) for a given robot.
+(q, qd, qdd, tau, wrench) for a given robot, :func:`robots_with_states` both at once
+(each joint's state drawn with the joint, which shrinks to fewer joints). Building
+blocks: :func:`rotations`, :func:`inertials`, :func:`rotors`, :func:`dh_rows`,
+:func:`poses`, :func:`gravities`, :func:`configurations`,
+:func:`near_singular_configurations`.
 
 Arguments accept a value or a strategy (``mass=2.0`` or ``mass=st.floats(1, 3)``) and are
 validated: a bad argument raises :class:`hypothesis.errors.InvalidArgument` naming it.

@@ -23,13 +23,19 @@ bugs (tests/faulty_engine.py):
 expects the failure, reads the shrunk counterexample the suite wrote (it must have at
 most 3 joints: no bug here needs more than 2) and runs its reproducing ``robocheck eval``
 command. ``test_self_consistent_bugs_pass_every_property`` documents the other side.
+Two planted bugs only apply to some robots (swapping J's first two columns needs two
+joints, a prismatic joint turned revolute needs a prismatic joint; the planted code
+raises elsewhere, which the suite would report as "engine raised IndexError" on a
+1-joint robot): there the engine under test is the correct base engine (APPLIES).
 """
 
 from __future__ import annotations
 
 import importlib
 import json
+import re
 import shlex
+from collections.abc import Callable
 from typing import Any
 
 import faulty_engine as fe
@@ -86,9 +92,30 @@ def test_every_bug_is_classified():
     assert set(SUITE) == set(harness.PROPERTIES)
 
 
+#: bugs that only apply to some robots (the planted code would crash elsewhere): where it does
+#: not apply, the faulty engine is the correct base engine
+APPLIES: dict[str, Callable[[Robot], bool]] = {
+    "jacobian_columns_swapped": lambda robot: robot.n >= 2,  # swapping columns 1 and 2 needs two
+    "prismatic_as_revolute": lambda robot: "prismatic" in robot.kinds,
+}
+
+
+def _where_applicable(bug: str) -> Callable[[Robot], Any]:
+    def build(robot: Robot) -> Any:
+        if APPLIES[bug](robot):
+            return fe.faulty_engine(bug, robot)
+        return make_engine(fe.BASE_ENGINE, robot, "armature")
+    return build
+
+
+for _bug in APPLIES:
+    globals()[f"{''.join(p.title() for p in _bug.split('_'))}WhereApplicable"] = _where_applicable(_bug)
+
+
 def _spec(bug: str) -> str:
     """The faulty engine as the suite sees it: a module:attribute engine spec."""
-    return f"faulty_engine:{''.join(p.title() for p in bug.split('_'))}"
+    name = "".join(p.title() for p in bug.split("_"))
+    return f"{__name__}:{name}WhereApplicable" if bug in APPLIES else f"faulty_engine:{name}"
 
 
 def _suite_test(prop: str, profile: settings) -> Any:
@@ -129,21 +156,18 @@ def test_identity_violating_bug_is_caught(bug, prop, tmp_path, monkeypatch, caps
     argv = shlex.split(command)
     assert argv[:2] == ["robocheck", "eval"]
     capsys.readouterr()
-    assert cli_main(argv[1:]) == 0
-    out = json.loads(capsys.readouterr().out)
-    assert out["n"] == robot.n
-    assert all(q in out for q in harness.PROPERTIES[prop].quantities)
+    crash = re.search(r"engine raised (\w+)", str(violation))
+    if crash:  # the planted bug makes the engine raise on this robot (e.g. swapping columns of a 1-joint J)
+        with pytest.raises(Exception) as raised:
+            cli_main(argv[1:])
+        assert type(raised.value).__name__ == crash.group(1)
+    else:
+        assert cli_main(argv[1:]) == 0
+        out = json.loads(capsys.readouterr().out)
+        assert out["n"] == robot.n
+        assert all(q in out for q in harness.PROPERTIES[prop].quantities)
     with capsys.disabled():
         print(f"\n  {bug:26s} caught by {prop:26s} shrunk to {robot.n} joint(s)")
-
-
-class PrismaticAsRevoluteIfAny:
-    """The prismatic_as_revolute bug where the robot has a prismatic joint (a correct engine otherwise)."""
-
-    def __new__(cls, robot: Robot) -> Any:  # type: ignore[misc]
-        if "prismatic" in robot.kinds:
-            return fe.faulty_engine("prismatic_as_revolute", robot)
-        return make_engine(fe.BASE_ENGINE, robot, "armature")
 
 
 def test_self_consistent_bugs_pass_every_property(tmp_path, monkeypatch, capsys):
@@ -154,7 +178,7 @@ def test_self_consistent_bugs_pass_every_property(tmp_path, monkeypatch, capsys)
     check = settings(max_examples=50, derandomize=True, database=None, deadline=None,
                      phases=[Phase.explicit, Phase.generate], suppress_health_check=list(HealthCheck))
     for bug in SELF_CONSISTENT:
-        spec = f"{__name__}:PrismaticAsRevoluteIfAny" if bug == "prismatic_as_revolute" else _spec(bug)
+        spec = _spec(bug)
         for prop in harness.PROPERTIES:
             try:
                 _suite_test(prop, check)(robocheck_engine_spec=spec)

@@ -55,7 +55,13 @@ SHAPES: dict[str, Callable[[int], tuple[int, ...]]] = {
 
 
 class ProtocolViolation(Exception):
-    """An engine method returned an array of the wrong shape (adapters/protocol.py)."""
+    """An engine method returned an array of the wrong shape (adapters/protocol.py), or an
+    engine (its construction or a method) raised on a valid robot: a failure of the property."""
+
+
+def _one_line(e: BaseException, limit: int = 300) -> str:
+    text = " ".join(str(e).split()) or type(e).__name__
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class Checked:
@@ -72,7 +78,12 @@ class Checked:
         want = SHAPES[name](self.n)
 
         def call(*args: Any) -> NDArray:
-            out = np.asarray(fn(*args), dtype=float)
+            try:
+                out = np.asarray(fn(*args), dtype=float)
+            except NotImplementedError:
+                raise
+            except Exception as e:
+                raise ProtocolViolation(f"engine raised {type(e).__name__} in {name}: {_one_line(e)}") from e
             if out.shape != want:
                 raise ProtocolViolation(f"{name} returned shape {out.shape}, expected {want} for n = {self.n} "
                                         "(Engine protocol, adapters/protocol.py)")
@@ -98,13 +109,22 @@ class Context:
     @property
     def engine(self) -> Any:
         if self._engine is None:
-            self._engine = Checked(self.make(self.robot), self.robot.n)
+            self._engine = self._build(self.robot)
         return self._engine
 
     def variant(self, label: str, robot: Robot) -> Any:
         """Build the engine for a derived robot (recorded for the counterexample)."""
         self.variants[label] = (robot, {})
-        return Checked(self.make(robot), robot.n)
+        return self._build(robot)
+
+    def _build(self, robot: Robot) -> Checked:
+        try:
+            return Checked(self.make(robot), robot.n)
+        except NotImplementedError:
+            raise
+        except Exception as e:
+            raise ProtocolViolation(f"engine raised {type(e).__name__} when built for the robot: {_one_line(e)}") \
+                from e
 
     @property
     def scales(self) -> Scales:

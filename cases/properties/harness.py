@@ -94,7 +94,7 @@ class Case:
     def __repr__(self) -> str:
         kinds = "".join("R" if k == "revolute" else "P" for k in self.robot.kinds)
         extras = "".join(f", {k}={v!r}" for k, v in self.extras.items())
-        return f"Case(<{self.robot.n} joints {kinds} {self.robot.convention}>, {self.state!r}{extras})"
+        return f"Case(<{_joints(self.robot.n)} {kinds} {self.robot.convention}>, {self.state!r}{extras})"
 
     def _repr_pretty_(self, p: Any, cycle: bool) -> None:  # Hypothesis' printer: keep it one line
         p.text(repr(self))
@@ -145,7 +145,7 @@ def _evaluate(prop: Property, spec: str, case: Case) -> tuple[Context, list[Comp
                   extras=dict(case.extras))
     try:
         return ctx, prop.check(ctx)
-    except ProtocolViolation as e:
+    except ProtocolViolation as e:  # wrong output shape, or the engine raised on this valid robot
         return ctx, [Comparison(f"engine protocol: {e}", np.nan, 0.0)]
 
 
@@ -196,7 +196,7 @@ def reduce_by_deleting_joints(prop: Property, spec: str, case: Case) -> tuple[Ca
 
 
 #: Examples per size of the search for a smaller counterexample (final replay only).
-SMALLER_SEARCH_EXAMPLES = 100
+SMALLER_SEARCH_EXAMPLES = 200
 
 
 def _fails(prop: Property, spec: str, case: Case) -> bool:
@@ -268,6 +268,10 @@ def run(name: str, spec: str, case: Case) -> None:
     raise PropertyViolation(message)
 
 
+def _joints(n: int) -> str:
+    return f"{n} joint" if n == 1 else f"{n} joints"
+
+
 def _write(prop: Property, spec: str, case: Case, ctx: Context, comparisons: list[Comparison]) -> str:
     """Reduce, write the counterexample files, and return the failure message."""
     shrunk_n = case.robot.n
@@ -275,19 +279,19 @@ def _write(prop: Property, spec: str, case: Case, ctx: Context, comparisons: lis
     how = ""
     if deleted:
         case = reduced
-        how = f"deleting joints {', '.join(map(str, deleted))} of those kept it failing"
+        how = f"it still fails without its joints {', '.join(map(str, deleted))}"
     if case.robot.n > 1:
         smaller = search_smaller(prop, spec, case.robot.n)
         if smaller is not None:
             case, deleted = smaller, []
-            how = "a search over smaller robots found this one"
+            how = "a search over robots with fewer joints found this one"
     if how:
         ctx, comparisons = _evaluate(prop, spec, case)
     failed = [c for c in comparisons if not c.ok]
     robot = case.robot
-    head = f"property {prop.name} fails on engine {spec!r} for {robot.name} ({robot.n} joints)"
+    head = f"property {prop.name} fails on engine {spec!r} for {robot.name} ({_joints(robot.n)})"
     if how:
-        head += f" (Hypothesis shrank the failing robot to {shrunk_n} joints; {how})"
+        head += f" (Hypothesis shrank the failing robot to {_joints(shrunk_n)}; {how})"
     head += ":"
     body = "\n".join(f"  {c}" for c in failed)
     record = {"extras": case.extras, "message": f"{head}\n{body}", "shrunk_joints": shrunk_n,

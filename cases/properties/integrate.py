@@ -7,9 +7,12 @@ rounding scale); x' = (qd, FD(q, qd, tau), ...) by classical RK4
 d(T + U)/dt = qd^T (tau - F_v qd - F_s sgn(qd)) (from qd^T (B-dot - 2C) qd = 0) gives the
 residual r = E(t_f) - E(0) - W(t_f), E = T + U from the engine.
 
-Step: dt = min(1 ms, 0.05 / rate), rate the fastest time scale at the start: |qd|_inf, the
-spectral radius of B^-1 F_v (damping), sqrt of that of B^-1 dg/dq (gravity "stiffness") and
-that of B^-1 C (velocity coupling), so that RK4 runs in its asymptotic regime; 20 steps.
+Step: dt = min(1 ms, 0.05 / rate), rate the fastest time scale at the start: |qd_i| / l_i
+(l_i = 1 rad for a revolute joint, the robot's reach for a prismatic one), sqrt(|qdd_i| / l_i)
+for the acceleration qdd = FD(q, qd, tau) the torques cause (a light link driven hard
+turns a radian in 1/sqrt(|qdd|) seconds), the spectral radius of B^-1 F_v (damping), sqrt
+of that of B^-1 dg/dq (gravity "stiffness") and that of B^-1 C (velocity coupling), so that
+RK4 runs in its asymptotic regime; 20 steps.
 Tolerance by step doubling: the residual r_dt of 20 steps of dt and r_2dt of 10 steps of
 2 dt. An integration error of order p gives r_2dt ~ 2^p r_dt, so |r_2dt - r_dt| >= |r_dt|
 for any p >= 1 (p = 4 for smooth motion: |r_dt| = |r_2dt - r_dt| / 15, the ratio measured
@@ -65,10 +68,12 @@ def _spectral_radius(B: NDArray, A: NDArray) -> float:
         return np.inf
 
 
-def time_scale(engine: Any, robot: Robot, state: State) -> float:
+def time_scale(engine: Any, robot: Robot, state: State, reach: float) -> float:
     """The fastest rate (1/s) of the motion at the start (see the module docstring)."""
     q, qd = state.q, state.qd
     n = robot.n
+    length = np.array([reach if j.kind == "prismatic" else 1.0 for j in robot.joints])
+    qdd = np.asarray(engine.forward_dynamics(q, qd, state.tau), dtype=float)
     B = np.asarray(engine.mass_matrix(q), dtype=float)
     Fv = np.diag([j.viscous_friction for j in robot.joints]).astype(float)
     K = np.zeros((n, n))
@@ -76,7 +81,7 @@ def time_scale(engine: Any, robot: Robot, state: State) -> float:
         e = np.zeros(n)
         e[k] = H
         K[:, k] = (_gravity(engine, q + e) - _gravity(engine, q - e)) / (2 * H)
-    rates = [amax(qd), _spectral_radius(B, Fv), np.sqrt(_spectral_radius(B, K))]
+    rates = [amax(qd / length), np.sqrt(amax(qdd / length)), _spectral_radius(B, Fv), np.sqrt(_spectral_radius(B, K))]
     with contextlib.suppress(NotImplementedError):
         rates.append(_spectral_radius(B, np.asarray(engine.coriolis_matrix(q, qd), dtype=float)))
     return float(max(rates))
@@ -100,7 +105,7 @@ def _run(engine: Any, robot: Robot, state: State, dt: float, steps: int) -> tupl
 
 def energy_residual(engine: Any, robot: Robot, state: State, sc: Scales) -> EnergyResidual:
     """Residual of the power balance after :data:`STEPS` RK4 steps, with its tolerance."""
-    rate = time_scale(engine, robot, state)
+    rate = time_scale(engine, robot, state, sc.reach)
     dt = DT_MAX if not np.isfinite(rate) or rate * DT_MAX <= RATE_FRACTION else RATE_FRACTION / rate
     if not np.isfinite(rate):
         dt = 0.0

@@ -29,6 +29,7 @@ times the tolerance (docs/properties.md), and the correct engines pass the thoro
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -84,11 +85,16 @@ class Scales:
         return self.mass * self.g0 * self.reach
 
 
+def _norm(v: NDArray) -> float:
+    """Euclidean norm without underflow (np.linalg.norm squares: |g0| = 1e-182 would give 0)."""
+    return math.hypot(*(float(x) for x in np.ravel(v)))
+
+
 def scales(robot: Robot, q: NDArray) -> Scales:
     """:class:`Scales` of ``robot`` at configuration ``q``."""
-    reach = sum(float(np.linalg.norm(j.placement[:3, 3])) for j in robot.joints)
-    reach += float(np.linalg.norm(robot.ee[:3, 3]))
-    reach += max(float(np.linalg.norm(lk.frame[:3, :3] @ lk.inertial.com + lk.frame[:3, 3])) for lk in robot.links)
+    reach = sum(_norm(j.placement[:3, 3]) for j in robot.joints)
+    reach += _norm(robot.ee[:3, 3])
+    reach += max(_norm(lk.frame[:3, :3] @ lk.inertial.com + lk.frame[:3, 3]) for lk in robot.links)
     reach += sum(abs(float(x)) for x, j in zip(q, robot.joints) if j.kind == "prismatic")
     reach = max(reach, 1e-3)
     mass = sum(float(lk.inertial.mass) for lk in robot.links)
@@ -96,4 +102,4 @@ def scales(robot: Robot, q: NDArray) -> Scales:
     inertia = sum(float(np.abs(np.linalg.eigvalsh(lk.inertial.inertia)).max()) for lk in robot.links)
     inertia += mass * reach**2
     inertia += sum(float(j.rotor.gear_ratio**2 * j.rotor.inertia) for j in robot.joints if j.rotor is not None)
-    return Scales(reach=reach, mass=mass, g0=float(np.linalg.norm(robot.gravity)), inertia=inertia)
+    return Scales(reach=reach, mass=mass, g0=_norm(robot.gravity), inertia=inertia)
