@@ -160,6 +160,8 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
     bare = {name: sum(best_time(lambda e=e, q=q: evaluate(e, q, states), 1) for q in ALL_QUANTITIES)
             for name, e in engines.items()}
     with tempfile.TemporaryDirectory() as tmp:
+        # warm-up as for the engines above: the report's templates compiled once per process
+        _quiet(lambda: run(settings_from(["panda"], None, 2, seed, None, 1e-8, "armature"), Path(tmp) / "w"))
         t_check = best_time(lambda: check_one_robot("panda", settings), 1)
         t_files = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "a", html=False)), 1)
         t_run = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "b", html=True)), 1)

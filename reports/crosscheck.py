@@ -23,13 +23,13 @@ from refmodel.lagrange import RotorModel
 from refmodel.robot import Robot
 from refmodel.sampling import States
 from reports import tolerances as tp
+from reports.rows import COLUMNS, from_codes
 
 #: quantity -> (engine method, state fields it takes). fk splits into fk_pos and fk_rot.
 QUANTITIES = QUANTITY_METHODS
 ALL_QUANTITIES = tuple(QUANTITIES)
 #: Quantities that change between the full and the armature rotor model.
 ROTOR_SENSITIVE = ("M", "C", "bias", "tau", "qdd", "T")
-COLUMNS = ["robot", "engine", "quantity", "sample", "abs_err", "rel_err", "tol", "verdict", "seed", "message"]
 
 
 @dataclass
@@ -93,7 +93,8 @@ def errors_of(quantity: str, ref: np.ndarray, val: np.ndarray) -> dict[str, np.n
         bad = ~np.isfinite(val).all(axis=(-2, -1))
         return {"fk_pos": np.where(bad, np.inf, dp), "fk_rot": np.where(bad, np.inf, ang)}
     d = np.abs(val - ref).reshape(len(ref), -1)
-    err = np.where(np.isfinite(d).all(axis=1), d.max(axis=1, initial=0.0), np.inf)
+    err = d.max(axis=1, initial=0.0)  # NaN propagates through max
+    err[np.isnan(err)] = np.inf  # a non-finite value is an infinite error
     return {quantity: err}
 
 
@@ -117,6 +118,7 @@ class RobotResult:
     reference: dict[str, Evaluation]
     engines: dict[str, dict[str, Evaluation]]
     localisation: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+    cond: np.ndarray | None = None  # cond_2(B_ref) per sample (scales the qdd tolerance)
 
 
 def crosscheck_robot(
@@ -136,19 +138,19 @@ def crosscheck_robot(
     ref = {q: evaluate(ref_engine, q, states) for q in quantities}
     scales = tp.robot_scales(robot)
     M_ref = ref["M"].values if "M" in ref else evaluate(ref_engine, "M", states).values
-    cond = np.linalg.cond(M_ref) if M_ref is not None else None
-    rows: list[pd.DataFrame] = []
+    cond = tp.condition_numbers(M_ref) if M_ref is not None else None
+    rows: list[Block] = []
     results: dict[str, dict[str, Evaluation]] = {}
     for name, engine in engines.items():
         results[name] = {}
         for quantity in quantities:
             ev = evaluate(engine, quantity, states)
             results[name][quantity] = ev
-            rows += _rows(label, name, quantity, ev, ref[quantity], scales, cond, seed, tol)
+            rows += _rows(name, quantity, ev, ref[quantity], scales, cond, tol)
     if rotor_model == "armature" and any(j.rotor is not None and j.rotor.inertia for j in robot.joints):
-        rows += _rotor_rows(robot, label, states, ref, scales, seed, quantities)
-    df = pd.concat(rows, ignore_index=True) if rows else pd.DataFrame(columns=COLUMNS)
-    result = RobotResult(robot, label, df, ref, results)
+        rows += _rotor_rows(robot, states, ref, scales, quantities)
+    df = rows_table(label, seed, rows)
+    result = RobotResult(robot, label, df, ref, results, cond=cond)
     if localise:
         from reports.localise import localise_engine
 
@@ -159,58 +161,111 @@ def crosscheck_robot(
     return result
 
 
-def _frame(base: dict[str, Any], quantity: str, err: np.ndarray, scale: float, tol: np.ndarray | float,
-           verdict: np.ndarray | str, errors: dict[int, str] | None = None) -> pd.DataFrame:
-    """One row per sample (columns of COLUMNS), built column-wise (a dict per row is ~20x slower)."""
+#: The verdicts, in the order of their codes in a :class:`Block`.
+VERDICTS = (tp.AGREES, tp.DISCREPANCY, tp.ERROR, tp.MODELLING, tp.NOT_AVAILABLE)
+
+
+@dataclass
+class Block:
+    """The rows of one (engine, quantity), column-wise: per-sample arrays, verdicts as codes
+    into :data:`VERDICTS`, the message ``message`` on every row except those in ``messages``
+    (row -> text). A DataFrame per block, or a dict per row, costs 5x to 20x more."""
+
+    engine: str
+    quantity: str
+    sample: np.ndarray
+    abs_err: np.ndarray
+    rel_err: np.ndarray
+    tol: np.ndarray
+    verdict: np.ndarray
+    message: str = ""
+    messages: dict[int, str] = field(default_factory=dict)
+
+
+def _block(engine: str, quantity: str, err: np.ndarray, scale: float, tol: np.ndarray | float,
+           verdict: np.ndarray | str, errors: dict[int, str] | None = None, message: str = "") -> Block:
+    """One row per sample; ``verdict`` a string or codes; ``errors`` (sample -> message) become error rows."""
     n = len(err)
     err = np.asarray(err, dtype=float)
-    message = np.full(n, "", dtype=object)
-    verdicts = np.array(np.broadcast_to(np.asarray(verdict, dtype=object), (n,)))
-    for k, msg in (errors or {}).items():
-        verdicts[k], message[k] = tp.ERROR, msg
-    return pd.DataFrame({"robot": base["robot"], "engine": base["engine"], "quantity": quantity,
-                         "sample": np.arange(n), "abs_err": err, "rel_err": err / scale,
-                         "tol": np.broadcast_to(np.asarray(tol, dtype=float), (n,)), "verdict": verdicts,
-                         "seed": base["seed"], "message": message}, columns=COLUMNS)
+    codes = np.full(n, VERDICTS.index(verdict), dtype=np.int8) if isinstance(verdict, str) \
+        else np.asarray(verdict, dtype=np.int8).copy()
+    for k in errors or {}:
+        codes[k] = VERDICTS.index(tp.ERROR)
+    return Block(engine, quantity, np.arange(n), err, err / scale, np.broadcast_to(np.asarray(tol, dtype=float), (n,)),
+                 codes, message, dict(errors or {}))
 
 
-def _rows(label: str, engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: tp.RobotScales,
-          cond: np.ndarray | None, seed: int, base_tol: float = tp.TOL) -> list[pd.DataFrame]:
-    base = {"robot": label, "engine": engine, "seed": seed}
+def _single(engine: str, quantity: str, verdict: str, message: str) -> Block:
+    """The one row (sample -1, no numbers) of a quantity that was not compared."""
+    nan = np.array([np.nan])
+    return Block(engine, quantity, np.array([-1]), nan, nan, nan, np.array([VERDICTS.index(verdict)], dtype=np.int8),
+                 message)
+
+
+def rows_table(label: str, seed: int, blocks: list[Block]) -> pd.DataFrame:
+    """The rows of the blocks as one DataFrame of :data:`COLUMNS` (labels categorical, see :mod:`reports.rows`)."""
+    if not blocks:
+        return pd.DataFrame({c: pd.Series(dtype=float if c in ("abs_err", "rel_err", "tol") else
+                                          np.int64 if c in ("sample", "seed") else "category") for c in COLUMNS})
+    sizes = [len(b.sample) for b in blocks]
+    engines = list(dict.fromkeys(b.engine for b in blocks))
+    quantities = list(dict.fromkeys(b.quantity for b in blocks))
+    texts = list(dict.fromkeys(["", *(b.message for b in blocks),
+                                *(m for b in blocks for m in b.messages.values())]))
+    message = np.repeat(np.array([texts.index(b.message) for b in blocks], dtype=np.int32), sizes)
+    start = 0
+    for b, size in zip(blocks, sizes):
+        for k, m in b.messages.items():
+            message[start + k] = texts.index(m)
+        start += size
+    total = sum(sizes)
+    return pd.DataFrame({
+        "robot": from_codes(np.zeros(total, dtype=np.int8), [label]),
+        "engine": from_codes(np.repeat([engines.index(b.engine) for b in blocks], sizes), engines),
+        "quantity": from_codes(np.repeat([quantities.index(b.quantity) for b in blocks], sizes), quantities),
+        "sample": np.concatenate([b.sample for b in blocks]).astype(np.int64),
+        "abs_err": np.concatenate([b.abs_err for b in blocks]),
+        "rel_err": np.concatenate([b.rel_err for b in blocks]),
+        "tol": np.concatenate([b.tol for b in blocks]),
+        "verdict": from_codes(np.concatenate([b.verdict for b in blocks]), list(VERDICTS)),
+        "seed": np.full(total, seed, dtype=np.int64),
+        "message": from_codes(message, texts),
+    }, columns=COLUMNS)
+
+
+def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: tp.RobotScales,
+          cond: np.ndarray | None, base_tol: float = tp.TOL) -> list[Block]:
     subs = ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
     if ev.values is None or ref.values is None:
         status = ev.status if ev.values is None else ref.status
         msg = ev.message if ev.values is None else f"reference: {ref.message}"
-        return [pd.DataFrame([{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan,
-                               "tol": np.nan, "verdict": status, "message": msg} for s in subs], columns=COLUMNS)]
+        return [_single(engine, s, status, msg) for s in subs]
     if ev.values.shape != ref.values.shape:
-        return [pd.DataFrame([{**base, "quantity": s, "sample": -1, "abs_err": np.nan, "rel_err": np.nan,
-                               "tol": np.nan, "verdict": tp.DISCREPANCY, "message": f"shape {ev.values.shape[1:]}, "
-                               f"expected {ref.values.shape[1:]}"} for s in subs], columns=COLUMNS)]
+        msg = f"shape {ev.values.shape[1:]}, expected {ref.values.shape[1:]}"
+        return [_single(engine, s, tp.DISCREPANCY, msg) for s in subs]
     out = []
     for sub, err in errors_of(quantity, ref.values, ev.values).items():
         scale = _scale(sub, ref.values, scales)
         tol = base_tol * np.asarray(cond, dtype=float) if quantity == "qdd" and cond is not None else base_tol
         rel = np.asarray(err, dtype=float) / scale
         with np.errstate(invalid="ignore"):
-            verdict = np.where(np.isfinite(rel) & (rel <= tol), tp.AGREES, tp.DISCREPANCY)  # tp.verdict, vectorised
-        out.append(_frame(base, sub, err, scale, tol, verdict.astype(object), ev.errors))
+            ok = np.isfinite(rel) & (rel <= tol)  # tp.verdict, vectorised
+        verdict = np.where(ok, VERDICTS.index(tp.AGREES), VERDICTS.index(tp.DISCREPANCY))
+        out.append(_block(engine, sub, err, scale, tol, verdict, ev.errors))
     return out
 
 
-def _rotor_rows(robot: Robot, label: str, states: States, ref: dict[str, Evaluation], scales: tp.RobotScales,
-                seed: int, quantities: tuple[str, ...]) -> list[pd.DataFrame]:
+def _rotor_rows(robot: Robot, states: States, ref: dict[str, Evaluation], scales: tp.RobotScales,
+                quantities: tuple[str, ...]) -> list[Block]:
     """Size of the full rotor model minus the armature model (a declared modelling difference)."""
     full = RefmodelEngine(robot, "full")
     out = []
-    base = {"robot": label, "engine": "refmodel", "seed": seed}
     for quantity in (q for q in ROTOR_SENSITIVE if q in quantities):
         ev = evaluate(full, quantity, states)
         if ev.values is None or ref[quantity].values is None:
             continue
         err = errors_of(quantity, ref[quantity].values, ev.values)[quantity]
         scale = _scale(quantity, ref[quantity].values, scales)
-        frame = _frame(base, quantity, err, scale, np.nan, tp.MODELLING)
-        frame["message"] = "full rotor model (textbook coupling) minus armature model diag(k_r^2 I_m)"
-        out.append(frame)
+        out.append(_block("refmodel", quantity, err, scale, np.nan, tp.MODELLING,
+                          message="full rotor model (textbook coupling) minus armature model diag(k_r^2 I_m)"))
     return out

@@ -11,6 +11,7 @@ results table and the summary of :func:`reports.run.assemble`.
 from __future__ import annotations
 
 import datetime as dt
+import functools
 import os
 import re
 from dataclasses import dataclass, field
@@ -21,6 +22,7 @@ import jinja2
 import pandas as pd
 
 from reports import tolerances as tp
+from reports.rows import LABEL_COLUMNS
 
 #: Display order of the quantities (fk is split into position and rotation).
 QUANTITY_ORDER = ("fk_pos", "fk_rot", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U")
@@ -67,10 +69,21 @@ class Report:
     grid: dict[tuple[str, str, str], dict[str, Any]]
     modelling_quantities: list[str]
     generated: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"))
+    _sample_rows: dict[str, dict[tuple[str, str], pd.DataFrame]] = field(default_factory=dict, repr=False)
 
     @property
     def settings(self) -> dict[str, Any]:
         return self.summary["settings"]
+
+    def sample_rows(self, robot: str) -> dict[tuple[str, str], pd.DataFrame]:
+        """The robot's per-sample rows (sample >= 0) by (engine, quantity), grouped once for
+        all sections (selecting them by comparisons would scan every row per plot strip)."""
+        if robot not in self._sample_rows:
+            df = self.df
+            rows = df[(df.robot == robot) & (df["sample"] >= 0)]
+            self._sample_rows[robot] = {key: rows.iloc[idx] for key, idx in
+                                        rows.groupby(["engine", "quantity"], sort=False, observed=True).indices.items()}
+        return self._sample_rows[robot]
 
     def cell(self, robot: str, engine: str, quantity: str) -> dict[str, Any] | None:
         return self.grid.get((robot, engine, quantity))
@@ -159,7 +172,10 @@ def sci(x: float | None, digits: int = 0) -> str:
     return f"{x:.{digits}e}".replace("e-0", "e-").replace("e+0", "e+").replace("e+", "e")
 
 
+@functools.cache
 def environment() -> jinja2.Environment:
+    """The templates' environment, built once per process (jinja2 compiles each template on
+    first use, ~10 ms each, and re-reads it only when its file changes)."""
     env = jinja2.Environment(loader=jinja2.PackageLoader("reports", "templates"),
                              autoescape=jinja2.select_autoescape(["html", "xml"]),
                              undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True)
@@ -178,6 +194,9 @@ def render_report(out: Path, df: pd.DataFrame, summary: dict[str, Any]) -> Path:
     """Write index.html, the robot pages and the assets into ``out``; returns the index's path."""
     from reports.sections import render_index, render_robot_page
 
+    # The pages select rows by robot, engine, quantity and verdict over and over: as categories
+    # (reports.rows; a no-op for the run's own tables) these comparisons run on integer codes.
+    df = df.astype({c: "category" for c in LABEL_COLUMNS if c in df.columns})
     report = build_report(out, df, summary)
     env = environment()
     templates = Path(__file__).parent / "templates"

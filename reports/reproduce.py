@@ -15,6 +15,7 @@ command evaluates the engine at exactly the sampled state.
 
 from __future__ import annotations
 
+import base64
 import shlex
 from typing import Any
 
@@ -65,5 +66,12 @@ def command(robot_spec: str, engine: str, quantity: str, state: dict[str, np.nda
 
 
 def states_json(states: States) -> dict[str, Any]:
-    """All states of a robot as lists (for the page's 'reproduce any row' form)."""
-    return {f: np.asarray(getattr(states, f)).tolist() for f in ("q", "qd", "qdd", "tau", "wrench")}
+    """All states of a robot for the page's 'reproduce any row' form: per field, its row
+    length and the float64 values (little-endian, row-major) in base64. Exact, and ~30x
+    cheaper to write than JSON numbers (10,000 Panda states: 340k floats, ~0.15 s as JSON);
+    report.js decodes it with atob into a Float64Array."""
+    out: dict[str, Any] = {"n": len(states)}
+    for f in ("q", "qd", "qdd", "tau", "wrench"):
+        a = np.ascontiguousarray(getattr(states, f), dtype="<f8")
+        out[f] = {"cols": int(a.shape[1]) if a.ndim == 2 else 1, "f64": base64.b64encode(a.tobytes()).decode("ascii")}
+    return out

@@ -33,6 +33,12 @@ class RobotSection(Section):
         assert self.robot is not None
         return df[df.robot == self.robot.label]
 
+    def rows_of(self, engine: str, quantity: str) -> pd.DataFrame:
+        """The per-sample rows of (engine, quantity) (empty when there are none; Report.sample_rows)."""
+        assert self.robot is not None
+        got = self.report.sample_rows(self.robot.label).get((engine, quantity))
+        return got if got is not None else self.rows.iloc[:0]
+
     @cached_property
     def states(self) -> States | None:
         r = self.robot.robot if self.robot else None
@@ -69,7 +75,7 @@ class Localisation(RobotSection):
         notes = self.robot.notes  # type: ignore[union-attr]
         failed = {e: s for e, s in notes.get("engines", {}).items() if s != "built"}
         errors = self.rows[(self.rows.verdict == tp.ERROR) & (self.rows["sample"] >= 0)]
-        crashes = errors.groupby(["engine", "quantity"], sort=False).agg(
+        crashes = errors.groupby(["engine", "quantity"], sort=False, observed=True).agg(
             n=("sample", "size"), first=("sample", "min"), message=("message", "first")).reset_index()
         return {"findings": notes.get("localisation", {}), "failed": failed, "robot_error": notes.get("error", ""),
                 "crashes": crashes.to_dict("records")}
@@ -93,17 +99,15 @@ class Distributions(RobotSection):
 
     def context(self) -> dict[str, Any]:
         plots = []
-        rows = self.rows[self.rows["sample"] >= 0]
         for engine in self.report.engines:
-            strips = [_strip(q, g) for q in self.report.quantities
-                      if len(g := rows[(rows.engine == engine) & (rows.quantity == q)])]
+            strips = [_strip(q, g) for q in self.report.quantities if len(g := self.rows_of(engine, q))]
             if strips:
                 plots.append({"engine": engine, "svg": error_strips(
                     strips, title=f"{self.robot.label}: {engine} vs reference, relative error per quantity")})  # type: ignore[union-attr]
-        mod = rows[(rows.engine == REFERENCE) & (rows.verdict == tp.MODELLING)]
-        if len(mod):
-            strips = [_strip(q, g, modelling=True) for q in self.report.quantities
-                      if len(g := mod[mod.quantity == q])]
+        mod = {q: g for q in self.report.quantities
+               if len(g := self.rows_of(REFERENCE, q)[lambda f: f.verdict == tp.MODELLING])}
+        if mod:
+            strips = [_strip(q, g, modelling=True) for q, g in mod.items()]
             plots.append({"engine": "modelling difference: full rotor model \u2212 armature model", "svg": error_strips(
                 strips, title=f"{self.robot.label}: full rotor model minus armature model")})  # type: ignore[union-attr]
         return {"plots": plots}
@@ -123,11 +127,10 @@ class WorstSamples(RobotSection):
 
     def context(self) -> dict[str, Any]:
         tables = []
-        rows = self.rows[(self.rows["sample"] >= 0) & (self.rows.engine != REFERENCE)]
-        for engine in self.report.engines:
+        for engine in (e for e in self.report.engines if e != REFERENCE):
             entries = []
             for q in self.report.quantities:
-                g = rows[(rows.engine == engine) & (rows.quantity == q)]
+                g = self.rows_of(engine, q)
                 rel = pd.to_numeric(g.rel_err, errors="coerce")
                 if not len(g) or not rel.notna().any():
                     continue

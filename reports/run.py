@@ -36,6 +36,8 @@ from refmodel.errors import RobocheckError
 from refmodel.sampling import sample_states
 from reports import tolerances as tp
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
+from reports.csv_rows import write_csv
+from reports.rows import as_loaded, concat_rows, read_part
 
 REFERENCE = "refmodel"
 
@@ -138,10 +140,9 @@ def check_one_robot(spec: str, settings: RunSettings) -> tuple[pd.DataFrame, dic
 
 
 def _cond_max(result: Any) -> float | None:
-    M = result.reference.get("M")
-    if M is None or M.values is None:
+    if result.cond is None or not np.isfinite(result.cond).any():
         return None
-    return float(np.nanmax(np.linalg.cond(M.values)))
+    return float(np.nanmax(result.cond))
 
 
 def _subquantities(quantities: tuple[str, ...]) -> list[str]:
@@ -173,6 +174,7 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
         _atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
     t0 = time.perf_counter()
     total = len(settings.robots)
+    fresh: dict[int, tuple[pd.DataFrame, dict[str, Any]]] = {}  # parts computed here: not read back
     for i, spec in enumerate(settings.robots):
         stem = parts / f"{i:03d}"
         if resume and stem.with_suffix(".csv").exists() and stem.with_suffix(".json").exists():
@@ -189,14 +191,16 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
             notes = {"robot": _robot_label(spec), "error": msg, "localisation": {}}
         _atomic_write(stem.with_suffix(".json"), lambda p, n=notes: p.write_text(json.dumps(n, indent=2,
                                                                                           default=_json)))
-        _atomic_write(stem.with_suffix(".csv"), lambda p, r=rows: r.to_csv(p, index=False))
+        rows = as_loaded(rows)
+        _atomic_write(stem.with_suffix(".csv"), lambda p, r=rows: write_csv(r, p))
+        fresh[i] = (rows, json.loads(json.dumps(notes, default=_json)))
     _progress(total, total, "done", t0)
     props = None
     if properties:
         from reports.properties import run_suite
 
         props = run_suite(settings.engines, out, properties)
-    return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props)
+    return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props, parts=fresh)
 
 
 def _json(o: Any) -> Any:
@@ -209,21 +213,28 @@ def _json(o: Any) -> Any:
     raise TypeError(type(o).__name__)
 
 
-def load_parts(out: Path, settings: RunSettings) -> tuple[pd.DataFrame, list[dict[str, Any]]]:
+def load_parts(out: Path, settings: RunSettings,
+               parts: dict[int, tuple[pd.DataFrame, dict[str, Any]]] | None = None,
+               ) -> tuple[pd.DataFrame, list[dict[str, Any]]]:
+    """All rows and notes of the run, in robot order (:mod:`reports.rows`): from ``parts``
+    (robot index -> rows as :func:`reports.rows.as_loaded` gives them, notes as JSON gives
+    them) where given, else from the part files."""
     frames, notes = [], []
     for i in range(len(settings.robots)):
+        if parts is not None and i in parts:
+            frames.append(parts[i][0])
+            notes.append(parts[i][1])
+            continue
         stem = out / "parts" / f"{i:03d}"
-        frames.append(pd.read_csv(stem.with_suffix(".csv"), keep_default_na=False,
-                                  na_values={"abs_err": [""], "rel_err": [""], "tol": [""]}))
+        frames.append(read_part(stem.with_suffix(".csv")))
         notes.append(json.loads(stem.with_suffix(".json").read_text()))
-    df = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame(columns=COLUMNS)
-    return df, notes
+    return concat_rows(frames), notes
 
 
 def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
     """results.csv = the parts' rows in order under one header: the same text that writing the
     loaded frame would give (the parts are written by the same writer), without formatting
-    every float a second time (~1 s per 100k rows)."""
+    every float a second time."""
     with dest.open("wb") as fh:
         if not settings.robots:
             fh.write((",".join(COLUMNS) + "\n").encode())
@@ -244,57 +255,66 @@ def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
         return []
     # Column-wise over integer group ids (per-group pandas operations on string columns cost
     # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
-    gid = df.groupby(["robot", "engine", "quantity"], sort=False).ngroup().to_numpy()
+    gid = df.groupby(["robot", "engine", "quantity"], sort=False, observed=True).ngroup().to_numpy()
     G = int(gid.max()) + 1
     row = np.arange(len(df))
     first = np.full(G, len(df))
     np.minimum.at(first, gid, row)
-    verdicts = df.verdict.to_numpy(dtype=object)
-    codes, uniques = pd.factorize(verdicts)
+    codes, uniques = pd.factorize(df.verdict)  # on a categorical: its codes, no string compared
+    uniques = list(uniques)
     rank = np.array([VERDICT_ORDER.index(v) if v in VERDICT_ORDER else len(VERDICT_ORDER) for v in uniques])[codes]
+
+    def is_verdict(v: str) -> np.ndarray:
+        return codes == uniques.index(v) if v in uniques else np.zeros(len(df), dtype=bool)
+
     best = np.full(G, len(VERDICT_ORDER))
     np.minimum.at(best, gid, rank)
     rel = pd.to_numeric(df.rel_err, errors="coerce").to_numpy(dtype=float)
     finite = ~np.isnan(rel)
-    order = np.lexsort((row, -np.where(finite, rel, -np.inf), gid))  # per group: largest rel first, then row
-    starts = np.flatnonzero(np.r_[True, np.diff(gid[order]) != 0])
-    worst = np.full(G, -1)
-    worst[gid[order[starts]]] = order[starts]
+    key = np.where(finite, rel, -np.inf)
+    top = np.full(G, -np.inf)
+    np.maximum.at(top, gid, key)
+    at_top = key == top[gid]  # per group: the first row holding its largest rel
+    worst = np.full(G, len(df))
+    np.minimum.at(worst, gid[at_top], row[at_top])
     has_rel = np.bincount(gid, weights=finite, minlength=G) > 0
     sample = df["sample"].to_numpy()
     counts = {name: np.bincount(gid, weights=mask, minlength=G).astype(int) for name, mask in
-              (("samples", sample >= 0), ("discrepancies", verdicts == tp.DISCREPANCY),
-               ("errors", verdicts == tp.ERROR))}
-    messages = df.message.to_numpy(dtype=object)
-    codes, uniques = pd.factorize(messages)  # NaN -> -1
-    has_msg = (codes >= 0) & np.array([isinstance(m, str) and m != "" for m in uniques] + [False])[codes]
+              (("samples", sample >= 0), ("discrepancies", is_verdict(tp.DISCREPANCY)),
+               ("errors", is_verdict(tp.ERROR)))}
+    codes, messages = pd.factorize(df.message)  # NaN -> -1
+    messages = list(messages)
+    has_msg = (codes >= 0) & np.array([isinstance(m, str) and m != "" for m in messages] + [False])[codes]
     msg_row = np.full(G, len(df))
     np.minimum.at(msg_row, gid[has_msg], row[has_msg])
-    robots, engines, quantities = (df[c].to_numpy(dtype=object) for c in ("robot", "engine", "quantity"))
+    robots, engines, quantities = (df[c].iloc[first].tolist() for c in ("robot", "engine", "quantity"))
+    verdict_of_first = df.verdict.iloc[first].tolist()
     cells = []
     for g in range(G):
-        i, w = first[g], worst[g]
+        w = worst[g]
         cells.append({
-            "robot": robots[i], "engine": engines[i], "quantity": quantities[i],
-            "verdict": VERDICT_ORDER[best[g]] if best[g] < len(VERDICT_ORDER) else verdicts[i],
+            "robot": robots[g], "engine": engines[g], "quantity": quantities[g],
+            "verdict": VERDICT_ORDER[best[g]] if best[g] < len(VERDICT_ORDER) else verdict_of_first[g],
             "worst_rel_err": float(rel[w]) if has_rel[g] else None,
             "worst_sample": int(sample[w]) if has_rel[g] else None,
             "samples": int(counts["samples"][g]),
             "discrepancies": int(counts["discrepancies"][g]),
             "errors": int(counts["errors"][g]),
-            "message": messages[msg_row[g]] if msg_row[g] < len(df) else "",
+            "message": messages[codes[msg_row[g]]] if msg_row[g] < len(df) else "",
         })
     return cells
 
 
 def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True,
-             properties: dict[str, Any] | None = None) -> dict[str, Any]:
+             properties: dict[str, Any] | None = None,
+             parts: dict[int, tuple[pd.DataFrame, dict[str, Any]]] | None = None) -> dict[str, Any]:
     """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts.
 
     ``properties``: the property suite's results (:func:`reports.properties.run_suite`), kept
-    in the summary under ``properties`` and shown in the report.
+    in the summary under ``properties`` and shown in the report. ``parts``: the parts this
+    process computed, in memory (:func:`load_parts`), so they are not parsed back.
     """
-    df, notes = load_parts(out, settings)
+    df, notes = load_parts(out, settings, parts)
     cells = matrix(df)
     summary = {
         "settings": settings.to_json(),

@@ -83,3 +83,16 @@ def verdict(rel_err: float, tol: float) -> str:
     if not np.isfinite(rel_err):
         return DISCREPANCY
     return AGREES if rel_err <= tol else DISCREPANCY
+
+
+def condition_numbers(B: np.ndarray) -> np.ndarray:
+    """cond_2(B_k) for a stack (N, n, n) of symmetric matrices: max |lambda| / min |lambda|
+    (the singular values of a symmetric matrix are |lambda|; eigvalsh costs a third of an
+    SVD). Samples with non-finite entries get NaN; a singular B gets inf."""
+    out = np.full(len(B), np.nan)
+    ok = np.isfinite(B).all(axis=(-2, -1))
+    if ok.any():
+        lam = np.abs(np.linalg.eigvalsh(B[ok]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out[ok] = lam.max(axis=-1) / lam.min(axis=-1)
+    return out

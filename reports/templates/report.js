@@ -100,10 +100,24 @@
     if (!form || !script) return;
     const data = JSON.parse(script.textContent);
     const out = document.getElementById("repro-cmd");
+    // states: per field its row length and the float64 values (little-endian) in base64
+    const states = {};
+    for (const name of ["q", "qd", "qdd", "tau", "wrench"]) {
+      const field = data.states[name];
+      const bin = atob(field.f64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      const view = new DataView(bytes.buffer);
+      states[name] = function (k) {
+        const row = [];
+        for (let j = 0; j < field.cols; j++) row.push(view.getFloat64(8 * (k * field.cols + j), true));
+        return row;
+      };
+    }
     function update() {
       const engine = form.elements.engine.value;
       const quantity = form.elements.quantity.value;
-      const n = data.states.q.length;
+      const n = data.states.n;
       let k = Math.trunc(Number(form.elements.sample.value));
       if (!Number.isFinite(k) || k < 0) k = 0;
       if (k > n - 1) k = n - 1;
@@ -112,7 +126,7 @@
       const names = ["q", "qd"];
       if (data.extra[q]) names.push(data.extra[q]);
       for (const name of names) {
-        const text = data.states[name][k].map(num).join(",");
+        const text = states[name](k).map(num).join(",");
         if (text.startsWith("-")) parts.push(quote("--" + name + "=" + text));
         else parts.push("--" + name, quote(text));
       }
