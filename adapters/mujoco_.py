@@ -367,7 +367,7 @@ class MujocoEngine:
         mujoco.mj_applyFT(self.model, self.data, gamma[:3].copy(), gamma[3:].copy(), p_e, self.ee_body, tau)
         return tau
 
-    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float:
+    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float | np.ndarray:
         """mj_energyVel: T = 1/2 qd^T M qd (M includes the armature)."""
         if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
             return self._batch(self, "kinetic_energy", q, qd)
@@ -381,7 +381,7 @@ class MujocoEngine:
         mujoco.mj_energyVel(self.model, d)
         return float(d.energy[1])
 
-    def potential_energy(self, q: np.ndarray) -> float:
+    def potential_energy(self, q: np.ndarray) -> float | np.ndarray:
         """mj_energyPos: U = -sum m g0^T p_c over bodies 1..n, plus the rotor of joint 1 (constant)."""
         if self.batched and np.ndim(q) > 1:
             return self._batch(self, "potential_energy", q)

@@ -66,7 +66,7 @@ per-sample calls otherwise).
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Literal
 
@@ -136,6 +136,10 @@ class PinocchioEngine:
     batched = False
     #: The constructor takes ``batched`` (see :func:`adapters.registry.make_engine`).
     batch_option = True
+    #: Set by the constructor when ``batched``: :func:`adapters.pinocchio_batch.call` (takes array-likes).
+    _batch: Callable[..., NDArray]
+    #: Created on first use by :func:`adapters.pinocchio_batch._pool`.
+    _model_pool: pin.ModelPool
 
     def __init__(self, robot: Robot, rotor_model: PinRotorModel = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -342,7 +346,7 @@ class PinocchioEngine:
             tau = np.array(pin.computeStaticTorque(self.model, self.data, q, fext))
             return tau - np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
 
-    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float | NDArray:
         """T = 1/2 qd^T B qd: computeKineticEnergy (armature included by Pinocchio 4.1)."""
         if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
             return self._batch(self, "kinetic_energy", q, qd)
@@ -354,7 +358,7 @@ class PinocchioEngine:
             pin.forwardKinematics(self.model, self.data, q, qd)
             return float(sum(0.5 * self.model.inertias[k].vtiv(self.data.v[k]) for k in range(1, self.model.njoints)))
 
-    def potential_energy(self, q: ArrayLike) -> float:
+    def potential_energy(self, q: ArrayLike) -> float | NDArray:
         """U(q) = -sum m g0^T p_c: computePotentialEnergy, plus the base rotor's constant term."""
         if self.batched and np.ndim(q) > 1:
             return self._batch(self, "potential_energy", q)

@@ -135,8 +135,9 @@ def selected_engines(config: pytest.Config) -> list[str]:
             engine_factory(spec)
         except RobocheckError as e:
             raise pytest.UsageError(f"--robocheck-engine {spec}: {e}") from None
-    _state["engines"] = list(dict.fromkeys(specs)) or available_engines()
-    return list(_state["engines"])
+    engines: list[str] = list(dict.fromkeys(specs)) or available_engines()
+    _state["engines"] = engines
+    return list(engines)
 
 
 def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:

@@ -41,7 +41,7 @@ import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from hypothesis import strategies as st
@@ -377,7 +377,7 @@ def _assemble(draw: st.DrawFn, convention: str, drawn: list[Any], base_tool: boo
     specs = [dataclasses.replace(d[1], name=f"link{i + 1}") for i, d in enumerate(drawn)]
     base = draw(_MAYBE_POSE) if base_tool else None
     tool = draw(_MAYBE_POSE) if base_tool else None
-    g0 = tuple(float(x) for x in draw(g_strategy))
+    g0 = cast(tuple[float, float, float], tuple(float(x) for x in draw(g_strategy)))
     kinds_tag = "".join("R" if r.joint == "revolute" else "P" for r in rows)
     return robot_from_dh(
         f"hypothesis_{kinds_tag}_{convention}", rows, specs, convention=convention,  # type: ignore[arg-type]
@@ -478,7 +478,7 @@ def _joint(
         return row, spec
     lo, hi = lim if lim is not None else (-UNLIMITED[row.joint], UNLIMITED[row.joint])
     special = tuple(_special_joint_values(row.joint, row.theta, row.d, lo, hi))
-    if special and draw(_SPECIAL_FIRST):
+    if bool(special) and draw(_SPECIAL_FIRST):
         q = min(hi, max(lo, draw(_sampled(special)) + draw(_offsets(1e-6))))
     else:
         q = draw(_floats(lo, hi))
@@ -579,7 +579,7 @@ def near_singular_configurations(draw: st.DrawFn, robot: Robot, perturbation: fl
     for i in range(robot.n):
         lo, hi = _range(robot, i)
         special = tuple(_special_values(robot, i))
-        v = draw(_sampled(special)) if special and draw(_SPECIAL_FIRST) else draw(_floats(lo, hi))
+        v = draw(_sampled(special)) if bool(special) and draw(_SPECIAL_FIRST) else draw(_floats(lo, hi))
         if perturbation:
             v = min(hi, max(lo, v + draw(_offsets(float(perturbation)))))
         q.append(float(v))

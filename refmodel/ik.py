@@ -36,6 +36,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -151,7 +152,7 @@ def ik_three_link_planar(
     pWy = p_y - a3 * np.sin(phi)
 
     def describe(i: tuple[int, ...]) -> str:
-        return (f"(p_x, p_y, phi) = ({float(p_x[i]):.6g}, {float(p_y[i]):.6g}, {float(phi[i]):.6g}), "
+        return (f"(p_x, p_y, phi) = ({float(p_x[i]):.6g}, {float(p_y[i]):.6g}, {float(cast(NDArray, phi)[i]):.6g}), "
                 f"wrist point p_W = ({float(pWx[i]):.6g}, {float(pWy[i]):.6g})")
 
     c2, s2 = _law_of_cosines(pWx**2 + pWy**2, a1, a2, tol, "three-link planar arm", "c2", describe)
@@ -448,6 +449,7 @@ def solve(robot: Robot, T: ArrayLike, *, tol: float = REACH_TOL) -> NDArray:
         theta = ik_spherical_wrist(Tn[..., :3, :3])
     else:
         theta = ik_anthropomorphic_arm_with_wrist(P["a2"], P["d4"], P["d6"], Tn, tol=tol)
+    assert robot.dh is not None  # identify_structure rejects robots without a DH table
     offsets = np.array([r.theta for r in robot.dh])
     return _wrap(theta - offsets)
 

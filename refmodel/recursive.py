@@ -441,10 +441,10 @@ def coriolis_matrix(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray
     f1[:, 3:] -= cross(lc, zang)
     f2 = Ic.apply(S)
     f3 = Xz + kz + cross(lc, slin)  # angular part of B^cT S: T^cT z + l^c x s
-    upper = np.matmul(rows(S), columns(f1))  # [j, i] = S_j^T f1_i
+    upper: NDArray = np.matmul(rows(S), columns(f1))  # [j, i] = S_j^T f1_i
     lower_rows = np.concatenate([f2, f3], axis=1)  # (n, 9, N)
     lower_cols = np.concatenate([Psi, zang], axis=1)
-    lower = np.matmul(rows(lower_rows), columns(lower_cols))  # [i, j]
+    lower: NDArray = np.matmul(rows(lower_rows), columns(lower_cols))  # [i, j]
     n = ch.n
     C: NDArray = np.where(np.triu(np.ones((n, n), dtype=bool)), upper, lower)
     if ch.full and len(ch.rotor_joint):

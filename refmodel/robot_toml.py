@@ -36,7 +36,7 @@ import json
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -177,7 +177,7 @@ def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: 
     convention = r.string(data, "convention", "", "dh")
     if convention not in ("dh", "mdh"):
         raise r.fail("convention", f"unknown convention {convention!r} (expected 'dh' or 'mdh')")
-    gravity = r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81))
+    gravity = cast(tuple[float, float, float], r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81)))
     ko = data.get("kinematics_only", False)
     if not isinstance(ko, bool):
         raise r.fail("kinematics_only", f"expected true or false, got {ko!r}")

@@ -301,9 +301,9 @@ def _build_tree(p: _Parser, links: list[_ULink], joints: list[_UJoint]) -> _Tree
         if j.name in J:
             raise p.error(f"joint[{j.name}]", "joint defined twice")
         J[j.name] = j
-        for end, link in (("parent", j.parent), ("child", j.child)):
-            if link not in L:
-                raise p.error(f"joint[{j.name}].{end}", f"link '{link}' is not defined")
+        for end, lname in (("parent", j.parent), ("child", j.child)):
+            if lname not in L:
+                raise p.error(f"joint[{j.name}].{end}", f"link '{lname}' is not defined")
         if j.parent == j.child:
             raise p.error(f"joint[{j.name}]", f"parent and child are the same link '{j.child}' (cycle)")
         if j.child in parent_joint:
@@ -442,6 +442,7 @@ def load_urdf(path: str | Path, *, ee_link: str | None = None, allow_massless: b
     joints, links = [], []
     F_prev = np.eye(4)  # link frame in the previous body, R_a(j-1)^T
     for j in chain:
+        assert j.axis is not None  # chain joints are moving joints, whose axis the parser always sets
         R_a = rot4(axis_rotation(j.axis))
         placement = F_prev @ T_AL[j.parent] @ j.origin @ R_a
         F = rot4(axis_rotation(j.axis).T)

@@ -33,7 +33,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 HELP = "time refmodel, Pinocchio and MuJoCo side by side (per configuration, scaling in n, run throughput, memory)"
 
@@ -78,7 +78,11 @@ def time_subject(subject: Any, states: tuple[Any, Any, Any], n_single: int, repe
     out = {}
     for quantity, fn in subject.calls.items():
         fn(Q[:2], V[:2], A[:2])  # warm-up: constants, pools, caches
-        out[quantity] = best_time(lambda fn=fn: fn(Q, V, A), repeat) / len(Q) * 1e6
+
+        def call(fn: Callable[..., object] = fn) -> object:
+            return fn(Q, V, A)
+
+        out[quantity] = best_time(call, repeat) / len(Q) * 1e6
     return out
 
 
@@ -144,6 +148,7 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
     from adapters.refmodel_ import RefmodelEngine
     from adapters.registry import make_engine
     from cases.catalog import resolve_robot
+    from refmodel.lagrange import RotorModel
     from refmodel.sampling import sample_states
     from reports.crosscheck import ALL_QUANTITIES, evaluate
     from reports.run import check_one_robot, run, settings_from
@@ -152,13 +157,17 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
     settings = settings_from(["panda"], None, n, seed, None, 1e-8, "armature")
     robot = resolve_robot("panda")
     states = sample_states(robot, n, seed)
-    engines = {"refmodel": RefmodelEngine(robot, settings.rotor_model)}
+    # settings_from accepts only "armature" and "full"
+    engines: dict[str, Any] = {"refmodel": RefmodelEngine(robot, cast(RotorModel, settings.rotor_model))}
     engines.update({e: make_engine(e, robot, settings.rotor_model, batched=True) for e in settings.engines})
     for e in engines.values():  # warm-up
         for q in ALL_QUANTITIES:
             evaluate(e, q, sample_states(robot, 2, seed))
-    bare = {name: sum(best_time(lambda e=e, q=q: evaluate(e, q, states), 1) for q in ALL_QUANTITIES)
-            for name, e in engines.items()}
+
+    def bare_time(e: Any, q: str) -> float:
+        return best_time(lambda: evaluate(e, q, states), 1)
+
+    bare = {name: sum(bare_time(e, q) for q in ALL_QUANTITIES) for name, e in engines.items()}
     with tempfile.TemporaryDirectory() as tmp:
         # warm-up as for the engines above: the report's templates compiled once per process
         _quiet(lambda: run(settings_from(["panda"], None, 2, seed, None, 1e-8, "armature"), Path(tmp) / "w"))
@@ -214,9 +223,9 @@ print(base, rss("VmHWM"))
 """
 
 
-def memory_section(cfg: dict[str, Any]) -> dict[str, float]:
+def memory_section(cfg: dict[str, Any]) -> dict[str, Any]:
     """Peak resident memory (MiB; VmHWM of a fresh process, else ru_maxrss) with N states on the Panda."""
-    out: dict[str, float] = {"n": cfg["n_memory"]}
+    out: dict[str, Any] = {"n": cfg["n_memory"]}  # figures, and f"{what}_error" messages
     root = Path(__file__).resolve().parents[1]
     for what in ("reference", "crosscheck"):
         code = MEMORY_SCRIPT.format(n=cfg["n_memory"], what=what)

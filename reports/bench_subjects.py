@@ -72,8 +72,13 @@ def refmodel_subjects(robot: Robot) -> list[Subject]:
     }
 
     def batch(fns: dict[str, Callable[..., object]]) -> dict[str, Fn]:
-        args = {1: lambda Q, V, A: (Q,), 2: lambda Q, V, A: (Q, V), 3: lambda Q, V, A: (Q, V, A)}
-        return {k: (lambda Q, V, A, f=f, a=args[ARITY[k]]: f(*a(Q, V, A))) for k, f in fns.items()}
+        args: dict[int, Callable[..., tuple[np.ndarray, ...]]] = {
+            1: lambda Q, V, A: (Q,), 2: lambda Q, V, A: (Q, V), 3: lambda Q, V, A: (Q, V, A)}
+
+        def bind(f: Callable[..., object], a: Callable[..., tuple[np.ndarray, ...]]) -> Fn:
+            return lambda Q, V, A: f(*a(Q, V, A))
+
+        return {k: bind(f, args[ARITY[k]]) for k, f in fns.items()}
 
     return [
         Subject("ref fast", True, batch(fast_fns)),
@@ -96,7 +101,7 @@ def pinocchio_subjects(robot: Robot) -> list[Subject]:
         pin.forwardKinematics(m, d, q)
         return pin.updateFramePlacement(m, d, f)
 
-    bare = {
+    bare: dict[str, Callable[..., object]] = {
         "fk": fk1, "J": lambda q: pin.computeFrameJacobian(m, d, q, f, lwa), "M": lambda q: pin.crba(m, d, q),
         "C": lambda q, v: pin.computeCoriolisMatrix(m, d, q, v), "g": lambda q: pin.computeGeneralizedGravity(m, d, q),
         "bias": lambda q, v: pin.nonLinearEffects(m, d, q, v), "tau": lambda q, v, a: pin.rnea(m, d, q, v, a),
@@ -167,7 +172,8 @@ def mujoco_subjects(robot: Robot) -> list[Subject]:
         mujoco.mj_inverse(m, d)
         return d.qfrc_inverse
 
-    bare = {"fk": fk1, "J": jac1, "M": M1, "C": C1, "g": lambda q: bias1(q, zero), "bias": bias1, "tau": tau1}
+    bare: dict[str, Callable[..., object]] = {"fk": fk1, "J": jac1, "M": M1, "C": C1, "g": lambda q: bias1(q, zero),
+                                              "bias": bias1, "tau": tau1}
     return [Subject("mj call", False, {k: _loop(fn, ARITY[k]) for k, fn in bare.items()}),
             Subject("mj batch", True, _engine_batch(MujocoEngine(robot, batched=True)))]
 

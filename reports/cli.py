@@ -10,6 +10,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any, NoReturn
 
 from refmodel.errors import RobocheckError
 
@@ -21,7 +22,7 @@ PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench"}
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2 (argparse's own code)
+    def error(self, message: str) -> NoReturn:  # one line, exit 2 (argparse's own code)
         self.exit(2, f"robocheck: error: {message}\n")
 
 
@@ -105,7 +106,7 @@ def cmd_eval(args: argparse.Namespace) -> int:
 def cmd_cases(args: argparse.Namespace) -> int:
     from cases.catalog import bundled_cases, resolve_robot
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for case in bundled_cases():
         robot = resolve_robot(case.name)
         rows.append({"name": case.name, "kind": case.kind, "n": robot.n, "joints": "".join(

@@ -262,10 +262,11 @@ def _rotor_rows(robot: Robot, states: States, ref: dict[str, Evaluation], scales
     out = []
     for quantity in (q for q in ROTOR_SENSITIVE if q in quantities):
         ev = evaluate(full, quantity, states)
-        if ev.values is None or ref[quantity].values is None:
+        ref_values = ref[quantity].values
+        if ev.values is None or ref_values is None:
             continue
-        err = errors_of(quantity, ref[quantity].values, ev.values)[quantity]
-        scale = _scale(quantity, ref[quantity].values, scales)
+        err = errors_of(quantity, ref_values, ev.values)[quantity]
+        scale = _scale(quantity, ref_values, scales)
         out.append(_block("refmodel", quantity, err, scale, np.nan, tp.MODELLING,
                           message="full rotor model (textbook coupling) minus armature model diag(k_r^2 I_m)"))
     return out

@@ -22,7 +22,7 @@ Each finding is a dict: quantity, cause, link (1-based or None), parameter, deta
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import pandas as pd
@@ -54,7 +54,7 @@ def _factor(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     if bb == 0:
         return np.nan, np.inf
     alpha = float(a @ b) / bb
-    return alpha, float(np.linalg.norm(a - alpha * b) / max(np.linalg.norm(a), 1e-300))
+    return alpha, float(np.linalg.norm(a - alpha * b) / max(cast(float, np.linalg.norm(a)), 1e-300))
 
 
 def _frames(robot: Robot, ref_state: Any, eng_state: Any, q: np.ndarray, scales: tp.RobotScales,
@@ -223,7 +223,7 @@ def _jacobian_hypothesis(Jr: np.ndarray, Je: np.ndarray, p_e: np.ndarray) -> dic
     for j in range(n):
         match = [k for k in range(n) if np.allclose(Je[:, j], Jr[:, k], atol=1e-9 * scale)]
         perm.append(match[0] if match else None)
-    if None not in perm and sorted(perm) == list(range(n)) and perm != list(range(n)):
+    if None not in perm and sorted(cast(list[int], perm)) == list(range(n)) and perm != list(range(n)):
         moved = [f"{j + 1}<-{k + 1}" for j, k in enumerate(perm) if j != k]  # type: ignore[operator]
         return _finding("J", "Jacobian columns reordered", "engine column <- reference column: " + ", ".join(moved),
                         None, "columns")

@@ -117,7 +117,9 @@ def check_one_robot(spec: str, settings: RunSettings) -> tuple[pd.DataFrame, dic
     label = _robot_label(spec)
     robot = resolve_robot(spec)
     states = sample_states(robot, settings.n_samples, settings.seed)
-    engines, extra_rows, notes = {}, [], {"robot": label, "notes": list(robot.notes), "engines": {}}
+    engines: dict[str, Any] = {}
+    extra_rows: list[dict[str, Any]] = []
+    notes: dict[str, Any] = {"robot": label, "notes": list(robot.notes), "engines": {}}
     for name in settings.engines:
         try:
             engines[name] = make_engine(name, robot, settings.rotor_model, batched=True)
@@ -189,10 +191,17 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
                                   "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
                                   "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
             notes = {"robot": _robot_label(spec), "error": msg, "localisation": {}}
-        _atomic_write(stem.with_suffix(".json"), lambda p, n=notes: p.write_text(json.dumps(n, indent=2,
-                                                                                          default=_json)))
+
+        def write_notes(p: Path, n: dict[str, Any] = notes) -> None:
+            p.write_text(json.dumps(n, indent=2, default=_json))
+
+        _atomic_write(stem.with_suffix(".json"), write_notes)
         rows = as_loaded(rows)
-        _atomic_write(stem.with_suffix(".csv"), lambda p, r=rows: write_csv(r, p))
+
+        def write_rows(p: Path, r: pd.DataFrame = rows) -> None:
+            write_csv(r, p)
+
+        _atomic_write(stem.with_suffix(".csv"), write_rows)
         fresh[i] = (rows, json.loads(json.dumps(notes, default=_json)))
     _progress(total, total, "done", t0)
     props = None
@@ -358,7 +367,7 @@ def engine_versions() -> dict[str, str]:
 def print_summary(summary: dict[str, Any], out: Path) -> None:
     """A compact terminal summary: one line per robot x engine, worst error and verdict."""
     cells = [c for c in summary["cells"] if c["engine"] != REFERENCE]
-    by = {}
+    by: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for c in cells:
         by.setdefault((c["robot"], c["engine"]), []).append(c)
     w = max((len(r) for r, _ in by), default=5)

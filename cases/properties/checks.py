@@ -295,7 +295,7 @@ def kinetic_energy_form(ctx: Context) -> list[Comparison]:
     return [Comparison("T - 1/2 qd^T B qd", abs(T - ref), rounding(0.5 * _inertia_scale(ctx, B) * q1 * q1 + abs(T)))]
 
 
-def _dynamic_scale(ctx: Context, B: NDArray, *terms: NDArray) -> float:
+def _dynamic_scale(ctx: Context, B: NDArray, *terms: NDArray | float) -> float:
     st = ctx.state
     return (_inertia_scale(ctx, B) * (float(np.abs(st.qdd).sum()) + amax(st.qd) ** 2) + ctx.scales.torque
             + sum(amax(t) for t in terms))
@@ -312,6 +312,8 @@ def inverse_dynamics_equation(ctx: Context) -> list[Comparison]:
     h = _f(e.bias(q, qd))
     F = friction_torque(ctx.robot, qd)
     out = []
+    C: NDArray | None
+    g: NDArray | None
     try:
         C = _f(e.coriolis_matrix(q, qd))
         g = _f(e.gravity(q))

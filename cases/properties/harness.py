@@ -130,7 +130,8 @@ def suite_settings(test: Callable[..., Any]) -> Callable[..., Any]:
 
     register_profiles()
     parent = settings.get_profile(suite_profile())
-    return settings(parent, verbosity=settings.default.verbosity)(test)
+    # settings.default is Optional in Hypothesis' annotations but never None once a profile is loaded
+    return settings(parent, verbosity=settings.default.verbosity)(test)  # type: ignore[union-attr]
 
 
 def _inputs(prop: Property, ctx: Context) -> dict[str, Any]:
