@@ -23,8 +23,10 @@ test: $(STAMP)
 	@$(BIN)/python -m pytest -q $(PYTEST_ARGS); rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests" >&2; exit 1; fi; exit $$rc
 
+# ruff (style, pyproject [tool.ruff]) and mypy (types, [tool.mypy]); .ci/run calls it after the tests.
 lint: $(STAMP)
 	$(BIN)/ruff check refmodel adapters cases reports tests
+	$(BIN)/mypy
 
 clean:
 	rm -rf $(VENV) robocheck-report
