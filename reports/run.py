@@ -112,9 +112,24 @@ def _robot_label(spec: str) -> str:
     return spec if spec in {c.name for c in bundled_cases()} else Path(spec).stem
 
 
-def check_one_robot(spec: str, settings: RunSettings) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Rows and notes (localisation, engine errors) of one robot; never raises for engine failures."""
-    label = _robot_label(spec)
+def robot_labels(specs: tuple[str, ...] | list[str]) -> list[str]:
+    """The ``robot`` label of each robot of a run: its bundled name or its file's stem, made
+    unique ("panda-2") when two robots would share one (/a/arm.urdf and /b/arm.urdf, or a
+    robot given twice), so that their rows never merge."""
+    labels: list[str] = []
+    for spec in specs:
+        base = label = _robot_label(spec)
+        k = 2
+        while label in labels:
+            label, k = f"{base}-{k}", k + 1
+        labels.append(label)
+    return labels
+
+
+def check_one_robot(spec: str, settings: RunSettings, label: str | None = None) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Rows and notes (localisation, engine errors) of one robot; never raises for engine failures.
+    ``label``: the rows' robot label (default: :func:`robot_labels` of this robot alone)."""
+    label = label or _robot_label(spec)
     robot = resolve_robot(spec)
     states = sample_states(robot, settings.n_samples, settings.seed)
     engines: dict[str, Any] = {}
@@ -177,20 +192,20 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     t0 = time.perf_counter()
     total = len(settings.robots)
     fresh: dict[int, tuple[pd.DataFrame, dict[str, Any]]] = {}  # parts computed here: not read back
-    for i, spec in enumerate(settings.robots):
+    for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots))):
         stem = parts / f"{i:03d}"
         if resume and stem.with_suffix(".csv").exists() and stem.with_suffix(".json").exists():
-            _progress(i + 1, total, f"{_robot_label(spec)} (kept)", t0)
+            _progress(i + 1, total, f"{label} (kept)", t0)
             continue
-        _progress(i, total, _robot_label(spec), t0)
+        _progress(i, total, label, t0)
         try:
-            rows, notes = check_one_robot(spec, settings)
+            rows, notes = check_one_robot(spec, settings, label)
         except Exception as e:  # a robot failing to load or crashing: an error row, the run goes on
             msg = f"{type(e).__name__}: {e}".splitlines()[0]
-            rows = pd.DataFrame([{"robot": _robot_label(spec), "engine": "(robot)", "quantity": "build",
+            rows = pd.DataFrame([{"robot": label, "engine": "(robot)", "quantity": "build",
                                   "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
                                   "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
-            notes = {"robot": _robot_label(spec), "error": msg, "localisation": {}}
+            notes = {"robot": label, "error": msg, "localisation": {}}
 
         def write_notes(p: Path, n: dict[str, Any] = notes) -> None:
             p.write_text(json.dumps(n, indent=2, default=_json))

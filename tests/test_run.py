@@ -107,3 +107,23 @@ def test_killed_run_resumed_equals_uninterrupted_run(tmp_path):
     r = robocheck(*args, "--out", str(out), "--resume")
     assert r.returncode == 0, r.stderr
     pd.testing.assert_frame_equal(pd.read_csv(full / "results.csv"), pd.read_csv(out / "results.csv"))
+
+
+def test_robots_with_the_same_file_name_keep_their_own_rows(tmp_path):
+    """Two files named arm.toml in different folders (and one bundled robot given twice) are
+    four robots of the run, not two: labels arm, arm-2, planar_2r, planar_2r-2."""
+    from cases.catalog import bundled_cases
+
+    source = next(c for c in bundled_cases() if c.name == "planar_3r").path
+    a, b = tmp_path / "a" / "arm.toml", tmp_path / "b" / "arm.toml"
+    for f in (a, b):
+        f.parent.mkdir()
+        f.write_text(Path(source).read_text())
+    out = tmp_path / "rep"
+    summary = run(settings_from([str(a), str(b), "planar_2r", "planar_2r"], ["pinocchio"], 5, 0, None, 1e-8,
+                                "armature"), out)
+    df = pd.read_csv(out / "results.csv")
+    assert list(dict.fromkeys(df.robot)) == ["arm", "arm-2", "planar_2r", "planar_2r-2"]
+    assert df.groupby(["robot", "engine", "quantity"]).size().eq(5).all()  # 5 samples each, none merged
+    assert len({c["robot"] for c in summary["cells"]}) == 4
+    assert len(list(out.glob("robot-*.html"))) == 4
