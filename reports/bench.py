@@ -164,16 +164,18 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
         for q in ALL_QUANTITIES:
             evaluate(e, q, sample_states(robot, 2, seed))
 
+    repeat = cfg["repeat"]  # both sides: the minimum over the same number of repetitions
+
     def bare_time(e: Any, q: str) -> float:
-        return best_time(lambda: evaluate(e, q, states), 1)
+        return best_time(lambda: evaluate(e, q, states), repeat)
 
     bare = {name: sum(bare_time(e, q) for q in ALL_QUANTITIES) for name, e in engines.items()}
     with tempfile.TemporaryDirectory() as tmp:
         # warm-up as for the engines above: the report's templates compiled once per process
         _quiet(lambda: run(settings_from(["panda"], None, 2, seed, None, 1e-8, "armature"), Path(tmp) / "w"))
-        t_check = best_time(lambda: check_one_robot("panda", settings), 1)
-        t_files = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "a", html=False)), 1)
-        t_run = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "b", html=True)), 1)
+        t_check = best_time(lambda: check_one_robot("panda", settings), repeat, budget=15.0)
+        t_files = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "a", html=False)), repeat, budget=15.0)
+        t_run = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "b", html=True)), repeat, budget=15.0)
     total = sum(bare.values())
     return {"n": n, "engines": len(engines), "run_s": t_run, "run_no_html_s": t_files, "crosscheck_s": t_check,
             "bare_s": total, **{f"bare_{k}_s": v for k, v in bare.items()},

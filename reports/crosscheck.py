@@ -92,7 +92,8 @@ def errors_of(quantity: str, ref: np.ndarray, val: np.ndarray) -> dict[str, np.n
                        np.arccos(cos))
         bad = ~np.isfinite(val).all(axis=(-2, -1))
         return {"fk_pos": np.where(bad, np.inf, dp), "fk_rot": np.where(bad, np.inf, ang)}
-    d = np.abs(val - ref).reshape(len(ref), -1)
+    d = np.subtract(val, ref).reshape(len(ref), -1)
+    np.abs(d, out=d)
     err = d.max(axis=1, initial=0.0)  # NaN propagates through max
     err[np.isnan(err)] = np.inf  # a non-finite value is an infinite error
     return {quantity: err}
@@ -141,12 +142,13 @@ def crosscheck_robot(
     cond = tp.condition_numbers(M_ref) if M_ref is not None else None
     rows: list[Block] = []
     results: dict[str, dict[str, Evaluation]] = {}
+    scale_of: dict[str, float] = {}
     for name, engine in engines.items():
         results[name] = {}
         for quantity in quantities:
             ev = evaluate(engine, quantity, states)
             results[name][quantity] = ev
-            rows += _rows(name, quantity, ev, ref[quantity], scales, cond, tol)
+            rows += _rows(name, quantity, ev, ref[quantity], scales, cond, tol, scale_of)
     if rotor_model == "armature" and any(j.rotor is not None and j.rotor.inertia for j in robot.joints):
         rows += _rotor_rows(robot, states, ref, scales, quantities)
     df = rows_table(label, seed, rows)
@@ -234,7 +236,10 @@ def rows_table(label: str, seed: int, blocks: list[Block]) -> pd.DataFrame:
 
 
 def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: tp.RobotScales,
-          cond: np.ndarray | None, base_tol: float = tp.TOL) -> list[Block]:
+          cond: np.ndarray | None, base_tol: float = tp.TOL, scale_of: dict[str, float] | None = None) -> list[Block]:
+    """The rows of one engine's quantity. ``scale_of``: the sweep's scale per (sub-)quantity,
+    filled on first use (it depends on the reference only, so engines share it)."""
+    scale_of = {} if scale_of is None else scale_of
     subs = ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
     if ev.values is None or ref.values is None:
         status = ev.status if ev.values is None else ref.status
@@ -245,7 +250,9 @@ def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: t
         return [_single(engine, s, tp.DISCREPANCY, msg) for s in subs]
     out = []
     for sub, err in errors_of(quantity, ref.values, ev.values).items():
-        scale = _scale(sub, ref.values, scales)
+        if sub not in scale_of:
+            scale_of[sub] = _scale(sub, ref.values, scales)
+        scale = scale_of[sub]
         tol = base_tol * np.asarray(cond, dtype=float) if quantity == "qdd" and cond is not None else base_tol
         rel = np.asarray(err, dtype=float) / scale
         with np.errstate(invalid="ignore"):

@@ -44,7 +44,10 @@ def coded(values: pd.Series) -> tuple[np.ndarray, list[str]]:
     if pd.api.types.is_float_dtype(dtype):
         # factorize files 0.0 and -0.0 under whichever came first: write that one as 0.0 and
         # give the negative zeros their own entry
-        table = ["", *("0.0" if u == 0 else repr(u) for u in np.asarray(uniques, dtype=float).tolist())]
+        u = np.asarray(uniques, dtype=float)
+        table = ["", *map(repr, u.tolist())]
+        for i in np.flatnonzero(u == 0):
+            table[i + 1] = "0.0"
         x = values.to_numpy(dtype=float)
         negative_zero = (x == 0) & np.signbit(x)
         if negative_zero.any():
@@ -68,18 +71,25 @@ def _merged(columns: list[tuple[np.ndarray, list[str]]]) -> list[tuple[np.ndarra
     return out
 
 
-def csv_text(df: pd.DataFrame) -> str:
-    """The CSV text of ``df`` (header and one line per row, each ending in a newline)."""
+def _pieces(df: pd.DataFrame) -> list[str]:
+    """The CSV text of ``df`` in pieces (header, body, final newline): joined, :func:`csv_text`."""
     header = ",".join(quote(str(c)) for c in df.columns) + "\n"
     if not len(df):
-        return header
-    fields = [list(map(table.__getitem__, codes.tolist()))
-              for codes, table in _merged([coded(df[c]) for c in df.columns])]
+        return [header]
+    columns = _merged([coded(df[c]) for c in df.columns])
     if len(df.columns) == 1:  # a line holding one empty field would be a blank line: the csv module writes ""
-        fields = [[f or '""' for f in fields[0]]]
-    return header + "\n".join(map(",".join, zip(*fields))) + "\n"
+        columns = [(codes, [f or '""' for f in table]) for codes, table in columns]
+    fields = [map(table.__getitem__, codes.tolist()) for codes, table in columns]  # lazily: no list per column
+    return [header, "\n".join(map(",".join, zip(*fields))), "\n"]
+
+
+def csv_text(df: pd.DataFrame) -> str:
+    """The CSV text of ``df`` (header and one line per row, each ending in a newline)."""
+    return "".join(_pieces(df))
 
 
 def write_csv(df: pd.DataFrame, path: Path) -> None:
-    """Write ``df`` to ``path`` as :func:`csv_text` (UTF-8)."""
-    Path(path).write_text(csv_text(df), encoding="utf-8", newline="")
+    """Write ``df`` to ``path`` as :func:`csv_text` (UTF-8; the pieces written one after the other)."""
+    with Path(path).open("wb") as fh:
+        for piece in _pieces(df):
+            fh.write(piece.encode("utf-8"))

@@ -70,10 +70,21 @@ class Report:
     modelling_quantities: list[str]
     generated: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"))
     _sample_rows: dict[str, dict[tuple[str, str], pd.DataFrame]] = field(default_factory=dict, repr=False)
+    _states: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def settings(self) -> dict[str, Any]:
         return self.summary["settings"]
+
+    def states(self, info: RobotInfo) -> Any:
+        """The run's states of a robot (refmodel.sampling.States, recomputed once per report from the
+        seed), None when the robot cannot be loaded."""
+        if info.label not in self._states:
+            from refmodel.sampling import sample_states
+
+            self._states[info.label] = None if info.robot is None else sample_states(
+                info.robot, int(self.settings["n_samples"]), int(self.settings["seed"]))
+        return self._states[info.label]
 
     def sample_rows(self, robot: str) -> dict[tuple[str, str], pd.DataFrame]:
         """The robot's per-sample rows (sample >= 0) by (engine, quantity), grouped once for

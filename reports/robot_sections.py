@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from refmodel.sampling import States, sample_states
+from refmodel.sampling import States
 from reports import reproduce
 from reports import tolerances as tp
 from reports.sections import Section, robot_section
@@ -39,12 +39,9 @@ class RobotSection(Section):
         got = self.report.sample_rows(self.robot.label).get((engine, quantity))
         return got if got is not None else self.rows.iloc[:0]
 
-    @cached_property
+    @property
     def states(self) -> States | None:
-        r = self.robot.robot if self.robot else None
-        if r is None:
-            return None
-        return sample_states(r, int(self.report.settings["n_samples"]), int(self.report.settings["seed"]))
+        return self.report.states(self.robot) if self.robot else None
 
     def command(self, engine: str, quantity: str, k: int) -> str:
         assert self.robot is not None and self.states is not None

@@ -42,14 +42,17 @@ def as_loaded(rows: pd.DataFrame) -> pd.DataFrame:
 def normalised(cat: pd.Categorical) -> pd.Categorical:
     """``cat`` with only the categories it uses, sorted (as ``pd.Categorical(values)`` and
     ``read_csv(dtype="category")`` build them); one pass over the codes."""
-    return from_codes(np.asarray(cat.codes), list(cat.categories))
+    return from_codes(np.asarray(cat.codes), list(cat.categories), like=cat)
 
 
-def from_codes(codes: np.ndarray, labels: list[str]) -> pd.Categorical:
-    """The categorical of ``labels[codes[i]]`` (codes >= 0) in the form of :func:`normalised`."""
+def from_codes(codes: np.ndarray, labels: list[str], like: pd.Categorical | None = None) -> pd.Categorical:
+    """The categorical of ``labels[codes[i]]`` (codes >= 0) in the form of :func:`normalised`
+    (``like``: a categorical with these codes and labels, returned as it is when already so)."""
     used = np.flatnonzero(np.bincount(codes, minlength=len(labels)))
     keep = sorted(used.tolist(), key=lambda i: labels[i])
     if keep == list(range(len(labels))):
+        if like is not None:
+            return like
         remapped = codes
     else:
         remap = np.zeros(len(labels), dtype=np.int32)

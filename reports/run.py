@@ -17,6 +17,7 @@ A robot or engine that fails to build becomes an ``error`` row; the run goes on.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -273,13 +274,23 @@ def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
 VERDICT_ORDER = [tp.ERROR, tp.DISCREPANCY, tp.MODELLING, tp.AGREES, tp.NOT_AVAILABLE]
 
 
+def _group_ids(df: pd.DataFrame) -> np.ndarray:
+    """Ids 0, 1, ... of the (robot, engine, quantity) groups of the rows, numbered in order of
+    first appearance (as ``groupby(sort=False).ngroup()``), from the label columns' codes."""
+    key = np.zeros(len(df), dtype=np.int64)
+    for c in ("robot", "engine", "quantity"):
+        codes, uniques = pd.factorize(df[c])  # on a categorical: its codes
+        key = key * (len(uniques) + 1) + (codes + 1)
+    return pd.factorize(key)[0]
+
+
 def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
     """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
     if not len(df):
         return []
     # Column-wise over integer group ids (per-group pandas operations on string columns cost
     # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
-    gid = df.groupby(["robot", "engine", "quantity"], sort=False, observed=True).ngroup().to_numpy()
+    gid = _group_ids(df)
     G = int(gid.max()) + 1
     row = np.arange(len(df))
     first = np.full(G, len(df))
@@ -342,7 +353,7 @@ def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = 
     cells = matrix(df)
     summary = {
         "settings": settings.to_json(),
-        "versions": engine_versions(),
+        "versions": dict(engine_versions()),
         "duration_s": round(duration, 3),
         "robots": len(settings.robots),
         "rows": len(df),
@@ -367,7 +378,9 @@ def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = 
     return summary
 
 
+@functools.cache
 def engine_versions() -> dict[str, str]:
+    """Versions of Python and the packages behind the results (read once per process)."""
     import importlib.metadata as md
 
     out = {"python": sys.version.split()[0]}
