@@ -10,7 +10,8 @@ Sections printed (docs/performance.md explains the figures):
    exponent of each cost in n (least squares of log t on log n over n = 8, 16, 32);
 3. the end-to-end ``robocheck run`` on the Panda: configurations cross-checked per second,
    its split, and the overhead ratio run time / bare engine calls (the time of every
-   engine evaluation the run makes, reference included, measured alone on the same states);
+   engine evaluation the run makes, reference included, measured alone on the same states),
+   both measured side by side in a fresh interpreter (as a ``robocheck run`` is);
 4. peak resident memory (VmHWM of a fresh subprocess) of the batched reference evaluating every
    quantity on N = 100,000 Panda states, and of the whole cross-check on them;
 5. the targets of issue 8 with PASS/FAIL.
@@ -180,6 +181,19 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
     return {"n": n, "engines": len(engines), "run_s": t_run, "run_no_html_s": t_files, "crosscheck_s": t_check,
             "bare_s": total, **{f"bare_{k}_s": v for k, v in bare.items()},
             "throughput": n / t_run, "overhead": t_run / total, "overhead_no_html": t_files / total}
+
+
+def run_section_fresh(cfg: dict[str, Any]) -> dict[str, float]:
+    """:func:`run_section` in a fresh interpreter, as ``robocheck run`` runs: the heap and the
+    objects the earlier sections leave behind slowed the report by up to 0.1 s in-process."""
+    root = Path(__file__).resolve().parents[1]
+    code = f"import json; from reports.bench import run_section; print(json.dumps(run_section({cfg!r})))"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
+                       env={**os.environ, "PYTHONPATH": str(root)}, timeout=1800)
+    if r.returncode != 0:
+        last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
+        raise RuntimeError(f"end-to-end section failed: {last}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
 
 
 def _quiet(fn: Callable[[], object]) -> object:
@@ -390,7 +404,7 @@ def main(args: argparse.Namespace) -> int:
     print()
     chains = chains_section(cfg)
     exps = print_chains(chains)
-    run = run_section(cfg)
+    run = run_section_fresh(cfg)
     print_run(run)
     mem = memory_section(cfg)
     print_memory(mem)
