@@ -165,7 +165,8 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
         for q in ALL_QUANTITIES:
             evaluate(e, q, sample_states(robot, 2, seed))
 
-    repeat = cfg["repeat"]  # both sides: the minimum over the same number of repetitions
+    # both sides: the minimum over the same number of repetitions (at least 5: a run is ~1 s and noisy)
+    repeat = max(cfg["repeat"], 5) if cfg["n_run"] >= 1000 else cfg["repeat"]
 
     def bare_time(e: Any, q: str) -> float:
         return best_time(lambda: evaluate(e, q, states), repeat)
@@ -174,9 +175,14 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
     with tempfile.TemporaryDirectory() as tmp:
         # warm-up as for the engines above: the report's templates compiled once per process
         _quiet(lambda: run(settings_from(["panda"], None, 2, seed, None, 1e-8, "armature"), Path(tmp) / "w"))
-        t_check = best_time(lambda: check_one_robot("panda", settings), repeat, budget=15.0)
-        t_files = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "a", html=False)), repeat, budget=15.0)
-        t_run = best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "b", html=True)), repeat, budget=15.0)
+        # interleaved, the minimum of each: a stall (page-cache writeback of the ~45 MB a run
+        # writes) then hits one repetition, not all repetitions of one kind
+        times: dict[str, list[float]] = {"check": [], "files": [], "run": []}
+        for _ in range(max(1, repeat)):
+            times["check"].append(best_time(lambda: check_one_robot("panda", settings), 1))
+            times["files"].append(best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "a", html=False)), 1))
+            times["run"].append(best_time(lambda: _quiet(lambda: run(settings, Path(tmp) / "b", html=True)), 1))
+        t_check, t_files, t_run = (min(times[k]) for k in ("check", "files", "run"))
     total = sum(bare.values())
     return {"n": n, "engines": len(engines), "run_s": t_run, "run_no_html_s": t_files, "crosscheck_s": t_check,
             "bare_s": total, **{f"bare_{k}_s": v for k, v in bare.items()},
