@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+import numpy as np
 import pandas as pd
 
 from reports import tolerances as tp
@@ -90,10 +91,7 @@ class Report:
         """The robot's per-sample rows (sample >= 0) by (engine, quantity), grouped once for
         all sections (selecting them by comparisons would scan every row per plot strip)."""
         if robot not in self._sample_rows:
-            df = self.df
-            rows = df[(df.robot == robot) & (df["sample"] >= 0)]
-            self._sample_rows[robot] = {key: rows.iloc[idx] for key, idx in
-                                        rows.groupby(["engine", "quantity"], sort=False, observed=True).indices.items()}
+            self._sample_rows[robot] = _runs_by_key(self.df, robot)
         return self._sample_rows[robot]
 
     def cell(self, robot: str, engine: str, quantity: str) -> dict[str, Any] | None:
@@ -128,6 +126,27 @@ class Report:
         from reports.run import VERDICT_ORDER
 
         return next((v for v in VERDICT_ORDER if v in verdicts), tp.NOT_AVAILABLE)
+
+
+def _runs_by_key(df: pd.DataFrame, robot: str) -> dict[tuple[str, str], pd.DataFrame]:
+    """The robot's rows with sample >= 0 by (engine, quantity). The cross-check writes each
+    (engine, quantity) as one contiguous block, so each group is a slice of ``df`` (a view,
+    no copy); a group split over several runs of rows is concatenated."""
+    keep = (df.robot == robot).to_numpy() & (df["sample"].to_numpy() >= 0)
+    at = np.flatnonzero(keep)
+    if not len(at):
+        return {}
+    engine, e_labels = pd.factorize(df.engine)
+    quantity, q_labels = pd.factorize(df.quantity)
+    key = engine[at].astype(np.int64) * (len(q_labels) + 1) + quantity[at]
+    starts = np.flatnonzero(np.r_[True, (np.diff(key) != 0) | (np.diff(at) != 1)])
+    ends = np.r_[starts[1:], len(at)]
+    pieces: dict[tuple[str, str], list[pd.DataFrame]] = {}
+    for a, b in zip(starts.tolist(), ends.tolist()):
+        i = int(at[a])
+        label = (str(e_labels[engine[i]]), str(q_labels[quantity[i]]))
+        pieces.setdefault(label, []).append(df.iloc[i:int(at[b - 1]) + 1])
+    return {k: v[0] if len(v) == 1 else pd.concat(v) for k, v in pieces.items()}
 
 
 def slugify(label: str, taken: set[str]) -> str:

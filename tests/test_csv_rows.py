@@ -115,3 +115,24 @@ def test_concat_rows_unites_categories():
     both = concat_rows([a, b, c])
     assert list(both.robot) == ["r", "s"] and list(both.message) == ["", "boom"]
     assert all(isinstance(both[k].dtype, pd.CategoricalDtype) for k in ("robot", "engine", "verdict", "message"))
+
+
+def test_report_groups_of_sample_rows_equal_a_groupby():
+    """reports.html._runs_by_key (slices of contiguous blocks) against pandas' groupby on a
+    table with two robots, rows with sample -1 and one (engine, quantity) split in two runs."""
+    from reports.html import _runs_by_key
+
+    def block(robot, engine, quantity, samples):
+        return pd.DataFrame({"robot": robot, "engine": engine, "quantity": quantity, "sample": samples,
+                             "abs_err": np.arange(len(samples), dtype=float), "rel_err": 0.0, "tol": 1e-8,
+                             "verdict": "agrees", "seed": 0, "message": ""})
+    df = pd.concat([block("a", "p", "M", [0, 1, 2]), block("a", "p", "J", [-1]), block("b", "p", "M", [0, 1]),
+                    block("a", "m", "M", [0, 1]), block("a", "p", "M", [3, 4]), block("a", "m", "J", [0])],
+                   ignore_index=True).astype({c: "category" for c in ("robot", "engine", "quantity", "verdict")})
+    got = _runs_by_key(df, "a")
+    rows = df[(df.robot == "a") & (df["sample"] >= 0)]
+    expected = {k: rows.iloc[v] for k, v in rows.groupby(["engine", "quantity"], observed=True).indices.items()}
+    assert set(got) == set(expected) == {("p", "M"), ("m", "M"), ("m", "J")}
+    for k in expected:
+        pd.testing.assert_frame_equal(got[k], expected[k])
+    assert list(got[("p", "M")]["sample"]) == [0, 1, 2, 3, 4]
