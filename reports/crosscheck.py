@@ -212,13 +212,14 @@ def rows_table(label: str, seed: int, blocks: list[Block]) -> pd.DataFrame:
     sizes = [len(b.sample) for b in blocks]
     engines = list(dict.fromkeys(b.engine for b in blocks))
     quantities = list(dict.fromkeys(b.quantity for b in blocks))
-    texts = list(dict.fromkeys(["", *(b.message for b in blocks),
-                                *(m for b in blocks for m in b.messages.values())]))
-    message = np.repeat(np.array([texts.index(b.message) for b in blocks], dtype=np.int32), sizes)
+    code = {m: i for i, m in enumerate(dict.fromkeys(["", *(b.message for b in blocks),
+                                                      *(m for b in blocks for m in b.messages.values())]))}
+    texts = list(code)  # an engine failing on every sample may give as many messages as samples
+    message = np.repeat(np.array([code[b.message] for b in blocks], dtype=np.int32), sizes)
     start = 0
     for b, size in zip(blocks, sizes):
         for k, m in b.messages.items():
-            message[start + k] = texts.index(m)
+            message[start + k] = code[m]
         start += size
     total = sum(sizes)
     return pd.DataFrame({

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from adapters import registry
@@ -109,3 +110,45 @@ def test_one_joint_robot_has_the_protocol_shapes(engine, kind):
     assert np.shape(e.jacobian(q)) == (6, 1)
     assert np.shape(e.mass_matrix(q)) == (1, 1) and np.shape(e.coriolis_matrix(q, qd)) == (1, 1)
     assert np.shape(e.bias(q, qd)) == np.shape(e.gravity(q)) == np.shape(e.static_torque(q, w)) == (1,)
+
+
+class _CrashesOnSomeSamples:
+    """The reference, except that its mass matrix raises on samples with q_1 > 1 rad, each with
+    its own message (commas and quotes included): an engine failing on part of a sweep."""
+
+    def __init__(self, robot):
+        from adapters.refmodel_ import RefmodelEngine
+
+        self._ref = RefmodelEngine(robot, "armature")
+
+    def __getattr__(self, name):
+        return getattr(self._ref, name)
+
+    def mass_matrix(self, q):
+        if q[0] > 1.0:
+            raise ValueError(f'singular, "q1" = {q[0]!r}')
+        return self._ref.mass_matrix(q)
+
+
+def test_an_engine_failing_on_some_samples_gives_error_rows_with_their_messages(tmp_path):
+    """Each failing sample is an error row carrying its own message; the other samples are
+    compared as usual; the rows survive the CSV round trip of a run's parts."""
+    from reports.csv_rows import write_csv
+    from reports.rows import as_loaded, read_part
+    from reports.run import matrix
+
+    robot = resolve_robot("planar_2r")
+    states = sample_states(robot, 200, 0)
+    res = crosscheck_robot(robot, "planar_2r", {"crashy": _CrashesOnSomeSamples(robot)}, states, seed=0)
+    M = res.rows[res.rows.quantity == "M"]
+    failing = states.q[:, 0] > 1.0
+    assert 0 < failing.sum() < len(states)
+    assert (M.verdict[failing].astype(str) == "error").all() and (M.verdict[~failing].astype(str) == "agrees").all()
+    expected = [f'ValueError: singular, "q1" = {q!r}' for q in states.q[failing, 0]]
+    assert list(M.message[failing].astype(str)) == expected
+    assert (res.rows[res.rows.quantity != "M"].verdict.astype(str) == "agrees").all()
+    cell = next(c for c in matrix(res.rows) if c["quantity"] == "M")
+    assert cell["verdict"] == "error" and cell["errors"] == int(failing.sum())
+    rows = as_loaded(res.rows)
+    write_csv(rows, tmp_path / "part.csv")
+    pd.testing.assert_frame_equal(read_part(tmp_path / "part.csv"), rows, check_exact=True)
