@@ -189,17 +189,25 @@ def run_section(cfg: dict[str, Any]) -> dict[str, float]:
             "throughput": n / t_run, "overhead": t_run / total, "overhead_no_html": t_files / total}
 
 
-def run_section_fresh(cfg: dict[str, Any]) -> dict[str, float]:
-    """:func:`run_section` in a fresh interpreter, as ``robocheck run`` runs: the heap and the
-    objects the earlier sections leave behind slowed the report by up to 0.1 s in-process."""
+def _fresh_python(code: str) -> tuple[str, str | None]:
+    """Run ``code`` in a fresh interpreter at the project root: (stdout, None) or ("", the last
+    line of its error)."""
     root = Path(__file__).resolve().parents[1]
-    code = f"import json; from reports.bench import run_section; print(json.dumps(run_section({cfg!r})))"
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
                        env={**os.environ, "PYTHONPATH": str(root)}, timeout=1800)
     if r.returncode != 0:
-        last = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
-        raise RuntimeError(f"end-to-end section failed: {last}")
-    return json.loads(r.stdout.strip().splitlines()[-1])
+        return "", r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
+    return r.stdout, None
+
+
+def run_section_fresh(cfg: dict[str, Any]) -> dict[str, float]:
+    """:func:`run_section` in a fresh interpreter, as ``robocheck run`` runs: the heap and the
+    objects the earlier sections leave behind slowed the report by up to 0.1 s in-process."""
+    out, error = _fresh_python(f"import json; from reports.bench import run_section; "
+                               f"print(json.dumps(run_section({cfg!r})))")
+    if error is not None:
+        raise RuntimeError(f"end-to-end section failed: {error}")
+    return json.loads(out.strip().splitlines()[-1])
 
 
 def _quiet(fn: Callable[[], object]) -> object:
@@ -248,15 +256,12 @@ print(base, rss("VmHWM"))
 def memory_section(cfg: dict[str, Any]) -> dict[str, Any]:
     """Peak resident memory (MiB; VmHWM of a fresh process, else ru_maxrss) with N states on the Panda."""
     out: dict[str, Any] = {"n": cfg["n_memory"]}  # figures, and f"{what}_error" messages
-    root = Path(__file__).resolve().parents[1]
     for what in ("reference", "crosscheck"):
-        code = MEMORY_SCRIPT.format(n=cfg["n_memory"], what=what)
-        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root,
-                           env={**os.environ, "PYTHONPATH": str(root)}, timeout=1800)
-        if r.returncode != 0:
-            out[f"{what}_error"] = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"
+        stdout, error = _fresh_python(MEMORY_SCRIPT.format(n=cfg["n_memory"], what=what))
+        if error is not None:
+            out[f"{what}_error"] = error
             continue
-        base, peak = (int(x) for x in r.stdout.split()[-2:])
+        base, peak = (int(x) for x in stdout.split()[-2:])
         out[f"{what}_base_MiB"], out[f"{what}_peak_MiB"] = base / 1024, peak / 1024  # ru_maxrss is in KiB
     return out
 

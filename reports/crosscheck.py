@@ -23,7 +23,7 @@ from refmodel.lagrange import RotorModel
 from refmodel.robot import Robot
 from refmodel.sampling import States
 from reports import tolerances as tp
-from reports.rows import COLUMNS, from_codes
+from reports.rows import COLUMNS, as_loaded, from_codes
 
 #: quantity -> (engine method, state fields it takes). fk splits into fk_pos and fk_rot.
 QUANTITIES = QUANTITY_METHODS
@@ -207,8 +207,7 @@ def _single(engine: str, quantity: str, verdict: str, message: str) -> Block:
 def rows_table(label: str, seed: int, blocks: list[Block]) -> pd.DataFrame:
     """The rows of the blocks as one DataFrame of :data:`COLUMNS` (labels categorical, see :mod:`reports.rows`)."""
     if not blocks:
-        return pd.DataFrame({c: pd.Series(dtype=float if c in ("abs_err", "rel_err", "tol") else
-                                          np.int64 if c in ("sample", "seed") else "category") for c in COLUMNS})
+        return as_loaded(pd.DataFrame(columns=COLUMNS))
     sizes = [len(b.sample) for b in blocks]
     engines = list(dict.fromkeys(b.engine for b in blocks))
     quantities = list(dict.fromkeys(b.quantity for b in blocks))

@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from reports import tolerances as tp
-from reports.rows import LABEL_COLUMNS
+from reports.rows import LABEL_COLUMNS, group_ids
 
 #: Display order of the quantities (fk is split into position and rotation).
 QUANTITY_ORDER = ("fk_pos", "fk_rot", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U")
@@ -136,15 +136,13 @@ def _runs_by_key(df: pd.DataFrame, robot: str) -> dict[tuple[str, str], pd.DataF
     at = np.flatnonzero(keep)
     if not len(at):
         return {}
-    engine, e_labels = pd.factorize(df.engine)
-    quantity, q_labels = pd.factorize(df.quantity)
-    key = engine[at].astype(np.int64) * (len(q_labels) + 1) + quantity[at]
+    key = group_ids(df, ("engine", "quantity"))[at]
     starts = np.flatnonzero(np.r_[True, (np.diff(key) != 0) | (np.diff(at) != 1)])
     ends = np.r_[starts[1:], len(at)]
     pieces: dict[tuple[str, str], list[pd.DataFrame]] = {}
     for a, b in zip(starts.tolist(), ends.tolist()):
         i = int(at[a])
-        label = (str(e_labels[engine[i]]), str(q_labels[quantity[i]]))
+        label = (str(df.engine.iat[i]), str(df.quantity.iat[i]))
         pieces.setdefault(label, []).append(df.iloc[i:int(at[b - 1]) + 1])
     return {k: v[0] if len(v) == 1 else pd.concat(v) for k, v in pieces.items()}
 

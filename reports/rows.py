@@ -82,3 +82,14 @@ def concat_rows(frames: list[pd.DataFrame]) -> pd.DataFrame:
         else:
             data[c] = np.concatenate([f[c].to_numpy() for f in frames])
     return pd.DataFrame(data, columns=COLUMNS)
+
+
+def group_ids(df: pd.DataFrame, columns: tuple[str, ...]) -> np.ndarray:
+    """Ids 0, 1, ... of the groups of equal ``columns`` values, numbered in order of first
+    appearance (as ``groupby(columns, sort=False).ngroup()``), from each column's codes
+    (on a categorical: its codes, no label compared)."""
+    key = np.zeros(len(df), dtype=np.int64)
+    for c in columns:
+        codes, uniques = pd.factorize(df[c])
+        key = key * (len(uniques) + 1) + (codes + 1)
+    return pd.factorize(key)[0]

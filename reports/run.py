@@ -38,7 +38,7 @@ from refmodel.sampling import sample_states
 from reports import tolerances as tp
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
 from reports.csv_rows import write_csv
-from reports.rows import as_loaded, concat_rows, read_part
+from reports.rows import as_loaded, concat_rows, group_ids, read_part
 
 REFERENCE = "refmodel"
 
@@ -208,8 +208,10 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
                                   "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
             notes = {"robot": label, "error": msg, "localisation": {}}
 
-        def write_notes(p: Path, n: dict[str, Any] = notes) -> None:
-            p.write_text(json.dumps(n, indent=2, default=_json))
+        notes_text = json.dumps(notes, indent=2, default=_json)
+
+        def write_notes(p: Path, text: str = notes_text) -> None:
+            p.write_text(text)
 
         _atomic_write(stem.with_suffix(".json"), write_notes)
         rows = as_loaded(rows)
@@ -218,7 +220,7 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
             write_csv(r, p)
 
         _atomic_write(stem.with_suffix(".csv"), write_rows)
-        fresh[i] = (rows, json.loads(json.dumps(notes, default=_json)))
+        fresh[i] = (rows, json.loads(notes_text))  # the notes as load_parts reads them back
     _progress(total, total, "done", t0)
     props = None
     if properties:
@@ -274,23 +276,13 @@ def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
 VERDICT_ORDER = [tp.ERROR, tp.DISCREPANCY, tp.MODELLING, tp.AGREES, tp.NOT_AVAILABLE]
 
 
-def _group_ids(df: pd.DataFrame) -> np.ndarray:
-    """Ids 0, 1, ... of the (robot, engine, quantity) groups of the rows, numbered in order of
-    first appearance (as ``groupby(sort=False).ngroup()``), from the label columns' codes."""
-    key = np.zeros(len(df), dtype=np.int64)
-    for c in ("robot", "engine", "quantity"):
-        codes, uniques = pd.factorize(df[c])  # on a categorical: its codes
-        key = key * (len(uniques) + 1) + (codes + 1)
-    return pd.factorize(key)[0]
-
-
 def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
     """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
     if not len(df):
         return []
     # Column-wise over integer group ids (per-group pandas operations on string columns cost
     # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
-    gid = _group_ids(df)
+    gid = group_ids(df, ("robot", "engine", "quantity"))
     G = int(gid.max()) + 1
     row = np.arange(len(df))
     first = np.full(G, len(df))

@@ -130,15 +130,15 @@ def test_robots_with_the_same_file_name_keep_their_own_rows(tmp_path):
 
 
 def test_matrix_group_ids_number_groups_as_pandas_groupby():
-    """reports.run._group_ids (from category codes) against groupby(sort=False).ngroup(), the
+    """reports.rows.group_ids (from category codes) against groupby(sort=False).ngroup(), the
     independent numbering, on str and categorical columns with NaN-free random labels."""
     import numpy as np
 
-    from reports.run import _group_ids
+    from reports.rows import group_ids
 
     rng = np.random.default_rng(0)
     df = pd.DataFrame({"robot": rng.choice(["a", "b", "c,d"], 5000), "engine": rng.choice(["p", "m"], 5000),
                        "quantity": rng.choice(list("MCJgT"), 5000)})
     expected = df.groupby(["robot", "engine", "quantity"], sort=False).ngroup().to_numpy()
-    assert (_group_ids(df) == expected).all()
-    assert (_group_ids(df.astype("category")) == expected).all()
+    assert (group_ids(df, ("robot", "engine", "quantity")) == expected).all()
+    assert (group_ids(df.astype("category"), ("robot", "engine", "quantity")) == expected).all()
