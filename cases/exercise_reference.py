@@ -245,15 +245,9 @@ def tidy(expr: sp.Expr) -> sp.Expr:
     e = _clean_floats(sp.expand(_clean_floats(expr)))
     if not e.has(sp.sin, sp.cos) or len(sp.Add.make_args(e)) > TIDY_MAX_TERMS:
         return e
-    groups: dict[sp.Expr, list[sp.Expr]] = {}
-    for term in sp.Add.make_args(e):
-        num, rest = term.as_coeff_Mul()
-        indep, trig = rest.as_independent(sp.sin, sp.cos, as_Add=False)
-        groups.setdefault(indep, []).append(num * trig)
     deadline = time.perf_counter() + TIDY_SECONDS
     out = []
-    for k, v in groups.items():
-        g = sp.Add(*v)
+    for k, g in rs.trig_cofactors(e).items():
         left = deadline - time.perf_counter()
         out.append(k * (budgeted(partial(_trigsimp_gently, g), left, g) if left > 0.01 else g))
     return _clean_floats(sp.Add(*out))

@@ -200,12 +200,18 @@ def _simp(e: sp.Expr, simplify: bool) -> sp.Expr:
     e = sp.expand(e)
     if not simplify or not e.has(sp.sin, sp.cos):
         return e
+    return sp.Add(*(k * sp.trigsimp(g) for k, g in trig_cofactors(e).items()))
+
+
+def trig_cofactors(e: sp.Expr) -> dict[sp.Expr, sp.Expr]:
+    """An expanded sum as {parameter monomial: its trigonometric cofactor}, so that
+    e = sum(k * g) (m_2 l_1^2 cos^2 q2 + m_2 l_1^2 sin^2 q2 -> {m_2 l_1^2: cos^2 q2 + sin^2 q2})."""
     groups: dict[sp.Expr, list[sp.Expr]] = {}
     for term in sp.Add.make_args(e):
         num, rest = term.as_coeff_Mul()
         indep, trig = rest.as_independent(sp.sin, sp.cos, as_Add=False)
         groups.setdefault(indep, []).append(num * trig)
-    return sp.Add(*(k * sp.trigsimp(sp.Add(*v)) for k, v in groups.items()))
+    return {k: sp.Add(*v) for k, v in groups.items()}
 
 
 def _simp_m(M: sp.Matrix, simplify: bool) -> sp.Matrix:
