@@ -40,7 +40,6 @@ import dataclasses
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
@@ -50,6 +49,7 @@ from hypothesis.strategies import SearchStrategy
 
 from refmodel.axis_angle import axis_angle_to_matrix
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
+from refmodel.state import State
 
 #: Twists and angle offsets that make consecutive axes parallel, perpendicular or
 #: intersecting (drawn often; generic angles otherwise). 0 comes first: shrink target.
@@ -584,30 +584,6 @@ def near_singular_configurations(draw: st.DrawFn, robot: Robot, perturbation: fl
             v = min(hi, max(lo, v + draw(_offsets(float(perturbation)))))
         q.append(float(v))
     return np.array(q)
-
-
-@dataclass(frozen=True, repr=False, eq=False)
-class State:
-    """One state of a robot with n joints: ``q``, ``qd``, ``qdd``, ``tau`` (n,) in rad or m
-    (per s, s^2; N m or N) and ``wrench`` gamma_e = [f_e; mu_e] (6,) exerted by the
-    end-effector on the environment, base axes (N, N m)."""
-
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    tau: np.ndarray
-    wrench: np.ndarray
-
-    def to_dict(self) -> dict[str, list[float]]:
-        return {k: [float(x) for x in getattr(self, k)] for k in ("q", "qd", "qdd", "tau", "wrench")}
-
-    def __repr__(self) -> str:
-        fields = ", ".join(f"{k}=[{', '.join(repr(float(x)) for x in getattr(self, k))}]"
-                           for k in ("q", "qd", "qdd", "tau", "wrench"))
-        return f"State({fields})"
-
-    def _repr_pretty_(self, p: Any, cycle: bool) -> None:  # Hypothesis' printer: one line, exact floats
-        p.text(repr(self))
 
 
 def _draw_array(draw: st.DrawFn, name: str, value: Any, defaults: Sequence[SearchStrategy[float]]) -> np.ndarray:

@@ -145,6 +145,48 @@ class Robot:
         """Upper joint limits (n,), +inf where none."""
         return np.array([j.limits[1] if j.limits else np.inf for j in self.joints])
 
+    @property
+    def F_v(self) -> np.ndarray:
+        """Viscous friction coefficients, the diagonal of F_v (n,), N m s/rad or N s/m."""
+        return np.array([j.viscous_friction for j in self.joints], dtype=float)
+
+    @property
+    def F_s(self) -> np.ndarray:
+        """Coulomb friction coefficients, the diagonal of F_s (n,), N m or N."""
+        return np.array([j.coulomb_friction for j in self.joints], dtype=float)
+
+    def friction(self, qd: np.ndarray) -> np.ndarray:
+        """Joint friction torques F_v qd + F_s sgn(qd) (Siciliano 7.2, eq. 7.82), shape (..., n).
+
+        ``qd`` (..., n) is not validated here: callers check its shape at their entry point.
+        """
+        qd = np.asarray(qd, dtype=float)
+        return self.F_v * qd + self.F_s * np.sign(qd)
+
+    @property
+    def armature(self) -> np.ndarray:
+        """Rotor inertias reflected to the joints, k_ri^2 I_mi (n,), kg m^2 (0 without rotor).
+
+        The diagonal part of the rotors' contribution to B(q) (Siciliano 7.1.2): what
+        engines call joint armature.
+        """
+        return np.array([j.rotor.gear_ratio**2 * j.rotor.inertia if j.rotor else 0.0 for j in self.joints])
+
+    @property
+    def rotor_masses(self) -> np.ndarray:
+        """Rotor masses m_mi (n,), kg: rotor i is carried by body i-1 at joint i's origin."""
+        return np.array([j.rotor.mass if j.rotor else 0.0 for j in self.joints], dtype=float)
+
+    @property
+    def base_rotor_potential(self) -> float:
+        """U of the rotor of joint 1, fixed on the base at p_0: -m_m1 g0^T p_0 (J, constant).
+
+        Siciliano 7.1.3, U_mi = -m_mi g0^T p_mi with p_m1 = p_0; engines that cannot carry
+        a mass on the fixed base add this constant to their potential energy.
+        """
+        p_0 = np.asarray(self.joints[0].placement, dtype=float)[:3, 3]
+        return -float(self.rotor_masses[0]) * float(p_0 @ self.gravity)
+
 
 def link_transform(convention: str, row: DHRow) -> np.ndarray:
     """Constant part of a DH row: B_i (standard) or the MDH placement (Craig)."""

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from refmodel.robot import Robot
+from refmodel.state import State
 
 #: Range used for joints without limits: revolute [-pi, pi] rad, prismatic [-1, 1] m.
 UNLIMITED = {"revolute": np.pi, "prismatic": 1.0}
@@ -19,30 +18,17 @@ def sample_configurations(robot: Robot, n_samples: int, rng: np.random.Generator
     return lo + (hi - lo) * rng.random((n_samples, robot.n))
 
 
-@dataclass(frozen=True)
-class States:
-    """A batch of robot states: q, qd, qdd, tau (n_samples, n) and wrench (n_samples, 6).
+def sample_states(robot: Robot, n_samples: int, seed: int, tau_scale: float = 1.0) -> State:
+    """Seeded states, a :class:`refmodel.state.State` batch of ``n_samples``.
 
     qd, qdd are standard normal (rad/s, rad/s^2 or m/s, m/s^2); tau is standard normal
-    scaled by ``tau_scale`` (N m); the wrench [f; mu] standard normal (N, N m).
+    scaled by ``tau_scale`` (N m); the wrench [f; mu] standard normal (N, N m). The same
+    (robot, n_samples, seed) always gives the same states.
     """
-
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    tau: np.ndarray
-    wrench: np.ndarray
-
-    def __len__(self) -> int:
-        return len(self.q)
-
-
-def sample_states(robot: Robot, n_samples: int, seed: int, tau_scale: float = 1.0) -> States:
-    """Seeded states: the same (robot, n_samples, seed) always gives the same states."""
     rng = np.random.default_rng(seed)
     q = sample_configurations(robot, n_samples, rng)
     n = robot.n
-    return States(
+    return State(
         q=q,
         qd=rng.standard_normal((n_samples, n)),
         qdd=rng.standard_normal((n_samples, n)),

@@ -21,7 +21,7 @@ from adapters.protocol import QUANTITY_METHODS
 from adapters.refmodel_ import RefmodelEngine
 from refmodel.lagrange import RotorModel
 from refmodel.robot import Robot
-from refmodel.sampling import States
+from refmodel.state import State
 from reports import tolerances as tp
 from reports.rows import COLUMNS, as_loaded, from_codes
 
@@ -46,7 +46,7 @@ def _call(fn: Callable[..., Any], args: list[np.ndarray]) -> np.ndarray:
     return np.asarray(fn(*args), dtype=float)
 
 
-def evaluate(engine: Any, quantity: str, states: States) -> Evaluation:
+def evaluate(engine: Any, quantity: str, states: State) -> Evaluation:
     """Evaluate one quantity over all samples (batched for engines that say so)."""
     method, needs = QUANTITIES[quantity]
     fn = getattr(engine, method, None)
@@ -126,7 +126,7 @@ def crosscheck_robot(
     robot: Robot,
     label: str,
     engines: dict[str, Any],
-    states: States,
+    states: State,
     *,
     seed: int,
     rotor_model: RotorModel = "armature",
@@ -262,7 +262,7 @@ def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: t
     return out
 
 
-def _rotor_rows(robot: Robot, states: States, ref: dict[str, Evaluation], scales: tp.RobotScales,
+def _rotor_rows(robot: Robot, states: State, ref: dict[str, Evaluation], scales: tp.RobotScales,
                 quantities: tuple[str, ...]) -> list[Block]:
     """Size of the full rotor model minus the armature model (a declared modelling difference)."""
     full = RefmodelEngine(robot, "full")

@@ -78,7 +78,7 @@ class Report:
         return self.summary["settings"]
 
     def states(self, info: RobotInfo) -> Any:
-        """The run's states of a robot (refmodel.sampling.States, recomputed once per report from the
+        """The run's states of a robot (refmodel.state.State, recomputed once per report from the
         seed), None when the robot cannot be loaded."""
         if info.label not in self._states:
             from refmodel.sampling import sample_states

@@ -32,7 +32,7 @@ from refmodel.kinematics import chain_poses
 from refmodel.lagrange import RotorModel, gravity
 from refmodel.robot import Joint, Robot
 from refmodel.rotations import skew
-from refmodel.sampling import States
+from refmodel.state import State
 from reports import tolerances as tp
 
 MAX_SAMPLES = 5
@@ -135,7 +135,7 @@ def _tensor_hypothesis(robot: Robot, i: int, ref_state: Any, eng_state: Any, dI:
     return detail
 
 
-def _gravity_fit(robot: Robot, states: States, idx: list[int], g_eng: np.ndarray) -> np.ndarray:
+def _gravity_fit(robot: Robot, states: State, idx: list[int], g_eng: np.ndarray) -> np.ndarray:
     """The gravity vector g0 the engine behaves as if it had: g(q) = G(q) g0, least squares."""
     cols = []
     for e in np.eye(3):
@@ -146,7 +146,7 @@ def _gravity_fit(robot: Robot, states: States, idx: list[int], g_eng: np.ndarray
     return sol
 
 
-def _quantity_level(robot: Robot, ref_engine: Any, engine: Any, states: States, idx: list[int],
+def _quantity_level(robot: Robot, ref_engine: Any, engine: Any, states: State, idx: list[int],
                     bad: set[str]) -> list[dict[str, Any]]:
     out: list[dict[str, Any]] = []
     k = idx[0]
@@ -231,7 +231,7 @@ def _jacobian_hypothesis(Jr: np.ndarray, Je: np.ndarray, p_e: np.ndarray) -> dic
     return _finding("J", "Jacobian columns", f"columns {bad_cols} differ", bad_cols[0] if bad_cols else None, "J")
 
 
-def localise_engine(robot: Robot, ref_engine: Any, engine: Any, states: States, bad_rows: pd.DataFrame,
+def localise_engine(robot: Robot, ref_engine: Any, engine: Any, states: State, bad_rows: pd.DataFrame,
                     rotor_model: RotorModel) -> list[dict[str, Any]]:
     """Findings explaining the discrepancies of one engine (see the module docstring)."""
     bad = set(bad_rows.quantity)

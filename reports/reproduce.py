@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from refmodel.sampling import States
+from refmodel.state import State
 
 #: Extra state a (sub)quantity needs besides q and qd, as ``robocheck eval`` options.
 EXTRA = {"tau": "qdd", "qdd": "tau", "static_torque": "wrench"}
@@ -37,7 +37,7 @@ def vector(x: np.ndarray) -> str:
     return ",".join(repr(float(v)) for v in np.asarray(x, dtype=float).ravel())
 
 
-def state_of(states: States, k: int, quantity: str) -> dict[str, np.ndarray]:
+def state_of(states: State, k: int, quantity: str) -> dict[str, np.ndarray]:
     """The parts of sample ``k`` that ``quantity`` needs (q, qd, and at most one extra)."""
     out = {"q": states.q[k], "qd": states.qd[k]}
     extra = EXTRA.get(eval_quantity(quantity))
@@ -65,7 +65,7 @@ def command(robot_spec: str, engine: str, quantity: str, state: dict[str, np.nda
     return shlex.join(["robocheck", *eval_args(robot_spec, engine, quantity, state, rotor_model)])
 
 
-def states_json(states: States) -> dict[str, Any]:
+def states_json(states: State) -> dict[str, Any]:
     """All states of a robot for the page's 'reproduce any row' form: per field, its row
     length and the float64 values (little-endian, row-major) in base64. Exact, and ~30x
     cheaper to write than JSON numbers (10,000 Panda states: 340k floats, ~0.15 s as JSON);

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from refmodel.sampling import States
+from refmodel.state import State
 from reports import reproduce
 from reports import tolerances as tp
 from reports.sections import Section, robot_section
@@ -40,7 +40,7 @@ class RobotSection(Section):
         return got if got is not None else self.rows.iloc[:0]
 
     @property
-    def states(self) -> States | None:
+    def states(self) -> State | None:
         return self.report.states(self.robot) if self.robot else None
 
     def command(self, engine: str, quantity: str, k: int) -> str:
