@@ -10,6 +10,9 @@ from collections.abc import Callable
 from refmodel.errors import EngineNotAvailable, RobocheckError
 from refmodel.robot import Robot
 
+#: The engine every other one is compared with: the textbook reference.
+REFERENCE = "refmodel"
+
 #: name -> (module, class, pip extra to install, Python package it needs)
 BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
     "refmodel": ("adapters.refmodel_", "RefmodelEngine", None, None),
