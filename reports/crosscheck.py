@@ -164,13 +164,12 @@ def crosscheck_robot(
 
 
 #: The verdicts, in the order of their codes in a :class:`Block`.
-VERDICTS = (tp.AGREES, tp.DISCREPANCY, tp.ERROR, tp.MODELLING, tp.NOT_AVAILABLE)
 
 
 @dataclass
 class Block:
     """The rows of one (engine, quantity), column-wise: per-sample arrays, verdicts as codes
-    into :data:`VERDICTS`, the message ``message`` on every row except those in ``messages``
+    into :data:`reports.tolerances.VERDICTS`, the message ``message`` on every row except those in ``messages``
     (row -> text). A DataFrame per block, or a dict per row, costs 5x to 20x more."""
 
     engine: str
@@ -189,10 +188,10 @@ def _block(engine: str, quantity: str, err: np.ndarray, scale: float, tol: np.nd
     """One row per sample; ``verdict`` a string or codes; ``errors`` (sample -> message) become error rows."""
     n = len(err)
     err = np.asarray(err, dtype=float)
-    codes = np.full(n, VERDICTS.index(verdict), dtype=np.int8) if isinstance(verdict, str) \
+    codes = np.full(n, tp.VERDICTS.index(verdict), dtype=np.int8) if isinstance(verdict, str) \
         else np.asarray(verdict, dtype=np.int8).copy()
     for k in errors or {}:
-        codes[k] = VERDICTS.index(tp.ERROR)
+        codes[k] = tp.VERDICTS.index(tp.ERROR)
     return Block(engine, quantity, np.arange(n), err, err / scale, np.broadcast_to(np.asarray(tol, dtype=float), (n,)),
                  codes, message, dict(errors or {}))
 
@@ -200,7 +199,7 @@ def _block(engine: str, quantity: str, err: np.ndarray, scale: float, tol: np.nd
 def _single(engine: str, quantity: str, verdict: str, message: str) -> Block:
     """The one row (sample -1, no numbers) of a quantity that was not compared."""
     nan = np.array([np.nan])
-    return Block(engine, quantity, np.array([-1]), nan, nan, nan, np.array([VERDICTS.index(verdict)], dtype=np.int8),
+    return Block(engine, quantity, np.array([-1]), nan, nan, nan, np.array([tp.VERDICTS.index(verdict)], dtype=np.int8),
                  message)
 
 
@@ -229,7 +228,7 @@ def rows_table(label: str, seed: int, blocks: list[Block]) -> pd.DataFrame:
         "abs_err": np.concatenate([b.abs_err for b in blocks]),
         "rel_err": np.concatenate([b.rel_err for b in blocks]),
         "tol": np.concatenate([b.tol for b in blocks]),
-        "verdict": from_codes(np.concatenate([b.verdict for b in blocks]), list(VERDICTS)),
+        "verdict": from_codes(np.concatenate([b.verdict for b in blocks]), list(tp.VERDICTS)),
         "seed": np.full(total, seed, dtype=np.int64),
         "message": from_codes(message, texts),
     }, columns=COLUMNS)
@@ -257,7 +256,7 @@ def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: t
         rel = np.asarray(err, dtype=float) / scale
         with np.errstate(invalid="ignore"):
             ok = np.isfinite(rel) & (rel <= tol)  # tp.verdict, vectorised
-        verdict = np.where(ok, VERDICTS.index(tp.AGREES), VERDICTS.index(tp.DISCREPANCY))
+        verdict = np.where(ok, tp.VERDICTS.index(tp.AGREES), tp.VERDICTS.index(tp.DISCREPANCY))
         out.append(_block(engine, sub, err, scale, tol, verdict, ev.errors))
     return out
 

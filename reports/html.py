@@ -123,9 +123,8 @@ class Report:
         if info.notes.get("error"):
             return tp.ERROR
         verdicts = {c["verdict"] for q in self.quantities if (c := self.cell(info.label, engine, q))}
-        from reports.run import VERDICT_ORDER
 
-        return next((v for v in VERDICT_ORDER if v in verdicts), tp.NOT_AVAILABLE)
+        return next((v for v in tp.VERDICT_ORDER if v in verdicts), tp.NOT_AVAILABLE)
 
 
 def _runs_by_key(df: pd.DataFrame, robot: str) -> dict[tuple[str, str], pd.DataFrame]:

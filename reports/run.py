@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from adapters.registry import engine_factory, make_engine
+from adapters.registry import REFERENCE, engine_factory, make_engine
 from cases.catalog import bundled_cases, resolve_robot
 from refmodel.errors import RobocheckError
 from refmodel.sampling import sample_states
@@ -39,8 +39,6 @@ from reports import tolerances as tp
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
 from reports.csv_rows import write_csv
 from reports.rows import as_loaded, concat_rows, group_ids, read_part
-
-REFERENCE = "refmodel"
 
 
 class RunSettingsMismatch(RobocheckError, ValueError):
@@ -273,7 +271,6 @@ def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
                 shutil.copyfileobj(part, fh)
 
 
-VERDICT_ORDER = [tp.ERROR, tp.DISCREPANCY, tp.MODELLING, tp.AGREES, tp.NOT_AVAILABLE]
 
 
 def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
@@ -289,12 +286,13 @@ def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
     np.minimum.at(first, gid, row)
     codes, uniques = pd.factorize(df.verdict)  # on a categorical: its codes, no string compared
     uniques = list(uniques)
-    rank = np.array([VERDICT_ORDER.index(v) if v in VERDICT_ORDER else len(VERDICT_ORDER) for v in uniques])[codes]
+    order = tp.VERDICT_ORDER
+    rank = np.array([order.index(v) if v in order else len(order) for v in uniques])[codes]
 
     def is_verdict(v: str) -> np.ndarray:
         return codes == uniques.index(v) if v in uniques else np.zeros(len(df), dtype=bool)
 
-    best = np.full(G, len(VERDICT_ORDER))
+    best = np.full(G, len(tp.VERDICT_ORDER))
     np.minimum.at(best, gid, rank)
     rel = pd.to_numeric(df.rel_err, errors="coerce").to_numpy(dtype=float)
     finite = ~np.isnan(rel)
@@ -321,7 +319,7 @@ def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
         w = worst[g]
         cells.append({
             "robot": robots[g], "engine": engines[g], "quantity": quantities[g],
-            "verdict": VERDICT_ORDER[best[g]] if best[g] < len(VERDICT_ORDER) else verdict_of_first[g],
+            "verdict": tp.VERDICT_ORDER[best[g]] if best[g] < len(tp.VERDICT_ORDER) else verdict_of_first[g],
             "worst_rel_err": float(rel[w]) if has_rel[g] else None,
             "worst_sample": int(sample[w]) if has_rel[g] else None,
             "samples": int(counts["samples"][g]),

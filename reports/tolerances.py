@@ -40,6 +40,10 @@ DISCREPANCY = "discrepancy"
 MODELLING = "modelling difference"
 NOT_AVAILABLE = "not available"
 ERROR = "error"
+#: Verdicts in the order of their codes in a results table (rows store the index).
+VERDICTS = (AGREES, DISCREPANCY, ERROR, MODELLING, NOT_AVAILABLE)
+#: Verdicts from the most to the least severe: a cell shows the first one among its rows.
+VERDICT_ORDER = (ERROR, DISCREPANCY, MODELLING, AGREES, NOT_AVAILABLE)
 
 #: The physical kind of each quantity, for its floor.
 KIND = {
