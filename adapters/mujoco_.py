@@ -32,22 +32,37 @@ X_b,j = X_b,j-1 placement_j Jz(q_j) (design.md, "Conventions"):
   constraints would add forces), no actuators; the end-effector is a site on the last
   body at ``robot.ee``.
 
-With ``batched=True`` every method also accepts a batch (..., n) (``batched`` is then True
-and the cross-check hands it whole batches): the minimal pipeline per sample of
-:mod:`adapters.mujoco_batch`.
+Every quantity is one per-sample kernel running the minimal pipeline on the engine's one
+MjModel/MjData, written into a preallocated result: fk ``mj_kinematics`` only (the site pose
+needs no centre-of-mass stage); J, B, bias and g ``mj_kinematics`` + ``mj_comPos``, then
+``mj_jacSite``, ``mj_makeM`` + ``mj_fullM``, or ``mj_comVel`` + ``mj_rne`` (no acceleration);
+C one position pass, then the 2n bias evaluations of :mod:`adapters.christoffel` with
+gravity off; tau ``mj_inverse``, qdd ``mj_forward``; statics ``mj_applyFT``; T ``mj_comVel``,
+``mj_makeM``, ``mj_energyVel``; U ``mj_energyPos``. One configuration (n,) is a batch of
+one. With ``batched=True`` every method also accepts a batch (..., n) (``batched`` is then
+True and the cross-check hands it whole batches; see :mod:`adapters.batching`): arguments
+are checked once and the kernel runs per sample. MuJoCo 4.0's Python package has no batch
+API for these quantities (``mujoco.rollout`` steps trajectories, it does not evaluate B, C
+or J at given states), so the loop over samples stays in Python.
 
 The full textbook rotor model (coupling terms such as k_r2 I_m2 in b_12 of a planar 2R
 arm) cannot be represented: ``rotor_model="full"`` raises
 :class:`adapters.registry.UnsupportedRotorModel`. The Christoffel C(q, qd) is not in
-MuJoCo: it is derived exactly from bias differences with gravity off (``derived``).
+MuJoCo: it is derived exactly from bias differences with gravity off (``derived``,
+:func:`adapters.christoffel.christoffel_from_bias`).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from adapters.batching import Batchable, Rowwise
+from adapters.christoffel import christoffel_from_bias
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
@@ -67,6 +82,9 @@ _DISABLED = (
 )
 
 
+_BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])
+
+
 class MujocoBuildError(RobocheckError, ValueError):
     """MuJoCo refused the model built from a robot (e.g. zero mass, invalid inertia)."""
 
@@ -76,12 +94,6 @@ def _quat(R: NDArray) -> NDArray:
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R, dtype=float).reshape(9))
     return quat
-
-
-def _rotor_mass(robot: Robot, i: int) -> float:
-    """Mass of the rotor of joint i (0-based), 0 if none or past the last joint."""
-    r = robot.joints[i].rotor if i < robot.n else None
-    return float(r.mass) if r is not None else 0.0
 
 
 def _placeholder(inertial: Inertial) -> Inertial:
@@ -126,6 +138,7 @@ def build_spec(robot: Robot, inertials: list[Inertial] | None = None) -> mujoco.
     spec.option.disableflags = int(_DISABLED)
     spec.option.enableflags = int(mujoco.mjtEnableBit.mjENBL_ENERGY)
     parent = spec.worldbody
+    F_v, armature = robot.F_v, robot.armature
     for j, (joint, inertial) in enumerate(zip(robot.joints, inertials)):
         T = np.asarray(joint.placement, dtype=float)
         body = parent.add_body(name=f"body{j + 1}", pos=T[:3, 3], quat=_quat(T[:3, :3]))
@@ -136,16 +149,15 @@ def build_spec(robot: Robot, inertials: list[Inertial] | None = None) -> mujoco.
         body.inertia = moments  # diaginertia, in the principal axes R_BI (iquat)
         body.iquat = _quat(R_BI)
         jtype = mujoco.mjtJoint.mjJNT_HINGE if joint.kind == "revolute" else mujoco.mjtJoint.mjJNT_SLIDE
-        r = joint.rotor
         body.add_joint(
             name=f"joint{j + 1}",
             type=jtype,
             pos=[0.0, 0.0, 0.0],
             axis=[0.0, 0.0, 1.0],
             limited=mujoco.mjtLimited.mjLIMITED_FALSE,
-            damping=float(joint.viscous_friction),
+            damping=float(F_v[j]),
             frictionloss=0.0,
-            armature=float(r.gear_ratio**2 * r.inertia) if r is not None else 0.0,
+            armature=float(armature[j]),
         )
         parent = body
     ee = np.asarray(robot.ee, dtype=float)
@@ -153,7 +165,7 @@ def build_spec(robot: Robot, inertials: list[Inertial] | None = None) -> mujoco.
     return spec
 
 
-class MujocoEngine:
+class MujocoEngine(Batchable):
     """MuJoCo behind the Engine protocol, armature rotor model only.
 
     One MjModel/MjData per engine; every method sets qpos (and qvel) and runs only the
@@ -166,10 +178,8 @@ class MujocoEngine:
     rotor_models = ("armature",)
     #: Quantities computed by the adapter from MuJoCo's outputs rather than read from it.
     derived = frozenset({"coriolis_matrix"})
-    #: True on an engine built with ``batched=True``: every method then accepts a batch.
-    batched = False
-    #: The constructor takes ``batched`` (see :func:`adapters.registry.make_engine`).
-    batch_option = True
+    #: Methods available for massless links too (they need no inertial data).
+    _KINEMATIC = frozenset({"fk", "jacobian", "static_torque"})
 
     def __init__(self, robot: Robot, rotor_model: str = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -179,6 +189,7 @@ class MujocoEngine:
             )
         self.robot = robot
         self.rotor_model = rotor_model
+        self.batched = batched
         inertials = augmented_inertials(robot)
         #: links of zero mass (kinematics-only robots, URDF links without <inertial>): MuJoCo
         #: refuses massless moving bodies, so they get a placeholder inertial and only the
@@ -204,203 +215,187 @@ class MujocoEngine:
         self.data = mujoco.MjData(self.model)
         self.site = self.model.site("ee").id
         self.ee_body = robot.n  # body n (0 is the world)
-        self._Fv = np.array([jt.viscous_friction for jt in robot.joints], dtype=float)
-        self._Fs = np.array([jt.coulomb_friction for jt in robot.joints], dtype=float)
         self._link_frames = np.stack([np.asarray(lk.frame, dtype=float) for lk in robot.links])
-        #: rotor mass m_r carried by body i (rotor of joint i+1) and its pose in body i
-        self._m_r = np.array([_rotor_mass(robot, i + 1) for i in range(robot.n)])
+        #: rotor mass m_r carried by body i (the rotor of joint i+1; none on the last body) and its pose in body i
+        self._m_r = np.append(robot.rotor_masses[1:], 0.0)
         self._rotor_place = np.stack([np.asarray(robot.joints[i + 1].placement, dtype=float) if i + 1 < robot.n
                                       else np.eye(4) for i in range(robot.n)])
-        r1 = robot.joints[0].rotor
-        p0 = np.asarray(robot.joints[0].placement, dtype=float)[:3, 3]
-        #: potential of the rotor of joint 1 (fixed on the world, not in the MuJoCo model)
-        self._U0 = -float(r1.mass) * float(p0 @ robot.gravity) if r1 is not None and r1.mass else 0.0
-        if batched:
-            from adapters import mujoco_batch
-
-            self.batched = True
-            self._batch = mujoco_batch.call
 
     # -- argument checks and pipeline stages -------------------------------------------
 
-    def _vec(self, name: str, x: ArrayLike, size: int | None = None) -> NDArray:
-        size = self.robot.n if size is None else size
+    def _one(self, name: str, x: ArrayLike, size: int) -> NDArray:
         arr = as_batch(name, x, (size,))
         if arr.ndim != 1:
             raise ShapeError(f"{name}: expected shape ({size},) (one configuration), got {arr.shape}")
         return arr
 
-    def _position(self, q: ArrayLike) -> None:
-        """qpos = q; then poses (mj_kinematics) and the COM-based quantities (mj_comPos)."""
-        d = self.data
-        d.qpos[:] = self._vec("q", q)
-        d.qvel[:] = 0.0
-        mujoco.mj_kinematics(self.model, d)
-        mujoco.mj_comPos(self.model, d)
-
-    def _bias(self, qd: NDArray) -> NDArray:
-        """C qd + g by RNE without acceleration (after _position); no passive forces."""
-        d = self.data
-        d.qvel[:] = qd
-        mujoco.mj_comVel(self.model, d)
-        h = np.zeros(self.model.nv)
-        mujoco.mj_rne(self.model, d, 0, h)
-        return h
-
-    def _dynamics(self, what: str) -> None:
-        if self.massless_links:
+    def _available(self, method: str) -> None:
+        if self.massless_links and method not in self._KINEMATIC:
             raise NotImplementedError(
-                f"{what}: not available in MuJoCo for {self.robot.name!r}: massless links "
+                f"{method}: not available in MuJoCo for {self.robot.name!r}: massless links "
                 f"{', '.join(self.massless_links)} (MuJoCo needs mass > 0 on every moving body)"
             )
 
+    def _position(self, q: NDArray) -> None:
+        """qpos = q; then poses (mj_kinematics) and the COM-based quantities (mj_comPos)."""
+        m, d = self.model, self.data
+        d.qpos[:] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+
+    def _rne(self, qd: NDArray, h: NDArray) -> None:
+        """C qd + g into ``h`` by mj_rne without acceleration (after _position); no passive forces."""
+        self.data.qvel[:] = qd
+        mujoco.mj_comVel(self.model, self.data)
+        mujoco.mj_rne(self.model, self.data, 0, h)
+
     def _coulomb(self, qd: NDArray) -> NDArray:
-        return self._Fs * np.sign(qd)
+        """F_s sgn(qd), added by the adapter: MuJoCo's frictionloss is disabled (damping gives F_v qd)."""
+        return self.robot.F_s * np.sign(qd)
 
-    # -- Engine protocol ---------------------------------------------------------------
+    # -- Engine protocol (per-sample kernels write into ``out``) ------------------------
 
-    def fk(self, q: np.ndarray) -> np.ndarray:
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "fk", q)
+    def fk(self, q: ArrayLike) -> NDArray:
+        """T_e^b (4, 4): the site pose after mj_kinematics."""
+        return self._evaluate("fk", Rowwise(self._fk_at, (4, 4)), q)
+
+    def _fk_at(self, q: NDArray, out: NDArray) -> None:
+        d, site = self.data, self.site
+        d.qpos[:] = q
+        mujoco.mj_kinematics(self.model, d)
+        out[:3, :3] = d.site_xmat[site].reshape(3, 3)
+        out[:3, 3] = d.site_xpos[site]
+        out[3] = _BOTTOM_ROW
+
+    def jacobian(self, q: ArrayLike) -> NDArray:
+        """[J_P; J_O] (6, n) of the end-effector origin in base axes: mj_jacSite."""
+        return self._evaluate("jacobian", Rowwise(self._jacobian_at, (6, self.model.nv)), q)
+
+    def _jacobian_at(self, q: NDArray, out: NDArray) -> None:
         self._position(q)
-        T = np.eye(4)
-        T[:3, :3] = self.data.site_xmat[self.site].reshape(3, 3)
-        T[:3, 3] = self.data.site_xpos[self.site]
-        return T
+        mujoco.mj_jacSite(self.model, self.data, out[:3], out[3:], self.site)
 
-    def jacobian(self, q: np.ndarray) -> np.ndarray:
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "jacobian", q)
-        self._position(q)
-        jacp = np.zeros((3, self.model.nv))
-        jacr = np.zeros((3, self.model.nv))
-        mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self.site)
-        return np.vstack([jacp, jacr])
+    def mass_matrix(self, q: ArrayLike) -> NDArray:
+        """B(q) (n, n), armature included: mj_makeM, mj_fullM."""
+        return self._evaluate("mass_matrix", Rowwise(self._mass_matrix_at, (self.model.nv,) * 2), q)
 
-    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "mass_matrix", q)
-        self._dynamics("mass_matrix")
+    def _mass_matrix_at(self, q: NDArray, out: NDArray) -> None:
         self._position(q)
         mujoco.mj_makeM(self.model, self.data)
-        M = np.zeros((self.model.nv, self.model.nv))
-        mujoco.mj_fullM(self.model, self.data, M)
-        return M
+        mujoco.mj_fullM(self.model, self.data, out)
 
-    def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "bias", q, qd)
-        self._dynamics("bias")
-        qd = self._vec("qd", qd)
+    def bias(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
+        """C(q, qd) qd + g(q) (n,): mj_rne without acceleration (no passive forces)."""
+        return self._evaluate("bias", Rowwise(self._bias_at, (self.model.nv,)), q, qd)
+
+    def _bias_at(self, q: NDArray, qd: NDArray, out: NDArray) -> None:
         self._position(q)
-        return self._bias(qd)
+        self._rne(qd, out)
 
-    def gravity(self, q: np.ndarray) -> np.ndarray:
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "gravity", q)
-        self._dynamics("gravity")
-        self._position(q)
-        return self._bias(np.zeros(self.robot.n))
+    def gravity(self, q: ArrayLike) -> NDArray:
+        """g(q) (n,): the bias at qd = 0."""
+        bias = Rowwise(self._bias_at, (self.model.nv,))
+        return self._evaluate("gravity", lambda Q: bias(Q, np.zeros_like(Q)), q)
 
-    def coriolis_matrix(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """Derived: C[:, j] = (h(q, qd + e_j) - h(q, qd - e_j)) / 4 with gravity off.
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
+        """Derived: C[:, j] = (h(q, qd + e_j) - h(q, qd - e_j)) / 4, h the bias with gravity off.
 
         h(q, qd) = C(q, qd) qd is quadratic in qd with the Christoffel symbols c_ijk
-        symmetric in j, k, so the central difference is exact (up to rounding).
+        symmetric in j, k, so the central difference is exact (up to rounding;
+        :mod:`adapters.christoffel`).
         """
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "coriolis_matrix", q, qd)
-        self._dynamics("coriolis_matrix")
-        qd = self._vec("qd", qd)
-        self._position(q)
+        C = Rowwise(self._coriolis_at, (self.model.nv,) * 2, guard=self._gravity_off)
+        return self._evaluate("coriolis_matrix", C, q, qd)
+
+    @contextmanager
+    def _gravity_off(self) -> Iterator[None]:
         opt = self.model.opt
         flags = opt.disableflags
         opt.disableflags = flags | int(mujoco.mjtDisableBit.mjDSBL_GRAVITY)
         try:
-            n = self.robot.n
-            C = np.zeros((n, n))
-            for j in range(n):
-                e = np.zeros(n)
-                e[j] = 1.0
-                C[:, j] = (self._bias(qd + e) - self._bias(qd - e)) / 4.0
+            yield
         finally:
             opt.disableflags = flags
-        return C
 
-    def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    def _coriolis_at(self, q: NDArray, qd: NDArray, out: NDArray) -> None:
+        self._position(q)
+        christoffel_from_bias(self._rne, qd, out=out)
+
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> NDArray:
         """mj_inverse: qfrc_inverse = M qacc + qfrc_bias - qfrc_passive (= + F_v qd); + F_s sgn(qd)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(qdd) > 1):
-            return self._batch(self, "inverse_dynamics", q, qd, qdd)
-        self._dynamics("inverse_dynamics")
-        d = self.data
-        d.qpos[:] = self._vec("q", q)
-        qd = self._vec("qd", qd)
-        d.qvel[:] = qd
-        d.qacc[:] = self._vec("qdd", qdd)
-        mujoco.mj_inverse(self.model, d)
-        return d.qfrc_inverse.copy() + self._coulomb(qd)
+        return self._evaluate("inverse_dynamics",
+                              lambda Q, V, A: self._dynamics_rows(Q, V, A, inverse=True) + self._coulomb(V),
+                              q, qd, qdd)
 
-    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> NDArray:
         """mj_forward with qfrc_applied = tau - F_s sgn(qd): qacc = M^-1 (applied + passive - bias)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(tau) > 1):
-            return self._batch(self, "forward_dynamics", q, qd, tau)
-        self._dynamics("forward_dynamics")
-        d = self.data
-        d.qpos[:] = self._vec("q", q)
-        qd = self._vec("qd", qd)
-        d.qvel[:] = qd
-        d.qfrc_applied[:] = self._vec("tau", tau) - self._coulomb(qd)
+        return self._evaluate("forward_dynamics",
+                              lambda Q, V, T: self._dynamics_rows(Q, V, T - self._coulomb(V), inverse=False),
+                              q, qd, tau)
+
+    def _dynamics_rows(self, Q: NDArray, V: NDArray, X: NDArray, *, inverse: bool) -> NDArray:
+        """Per row: qacc = X -> mj_inverse -> qfrc_inverse, or qfrc_applied = X -> mj_forward -> qacc."""
+        m, d = self.model, self.data
+        if inverse:
+            given, run, result = d.qacc, mujoco.mj_inverse, d.qfrc_inverse
+        else:
+            given, run, result = d.qfrc_applied, mujoco.mj_forward, d.qacc
+        out = np.empty(X.shape)
         try:
-            mujoco.mj_forward(self.model, d)
-            return d.qacc.copy()
+            for k in range(len(Q)):
+                d.qpos[:] = Q[k]
+                d.qvel[:] = V[k]
+                given[:] = X[k]
+                run(m, d)
+                out[k] = result
         finally:
             d.qfrc_applied[:] = 0.0
+        return out
 
-    def static_torque(self, q: np.ndarray, wrench: np.ndarray) -> np.ndarray:
+    def static_torque(self, q: ArrayLike, wrench: ArrayLike) -> NDArray:
         """J^T gamma_e by mj_applyFT: force f and moment mu (base axes) at p_e on body n."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(wrench) > 1):
-            return self._batch(self, "static_torque", q, wrench)
-        gamma = self._vec("wrench", wrench, 6)
-        self._position(q)
-        p_e = self.data.site_xpos[self.site].copy()
-        tau = np.zeros(self.model.nv)
-        mujoco.mj_applyFT(self.model, self.data, gamma[:3].copy(), gamma[3:].copy(), p_e, self.ee_body, tau)
-        return tau
+        return self._evaluate("static_torque", Rowwise(self._static_torque_at, (self.model.nv,)), q, wrench)
 
-    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float | np.ndarray:
+    def _static_torque_at(self, q: NDArray, gamma: NDArray, out: NDArray) -> None:
+        self._position(q)
+        out[:] = 0.0  # mj_applyFT adds J^T gamma to it
+        p_e = self.data.site_xpos[self.site].copy()
+        mujoco.mj_applyFT(self.model, self.data, gamma[:3].copy(), gamma[3:].copy(), p_e, self.ee_body, out)
+
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float | NDArray:
         """mj_energyVel: T = 1/2 qd^T M qd (M includes the armature)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "kinetic_energy", q, qd)
-        self._dynamics("kinetic_energy")
-        qd = self._vec("qd", qd)
+        return self._evaluate("kinetic_energy", Rowwise(self._kinetic_energy_at, ()), q, qd)
+
+    def _kinetic_energy_at(self, q: NDArray, qd: NDArray, out: NDArray) -> None:
         self._position(q)
         d = self.data
         d.qvel[:] = qd
         mujoco.mj_comVel(self.model, d)
         mujoco.mj_makeM(self.model, d)
         mujoco.mj_energyVel(self.model, d)
-        return float(d.energy[1])
+        out[0] = d.energy[1]
 
-    def potential_energy(self, q: np.ndarray) -> float | np.ndarray:
+    def potential_energy(self, q: ArrayLike) -> float | NDArray:
         """mj_energyPos: U = -sum m g0^T p_c over bodies 1..n, plus the rotor of joint 1 (constant)."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "potential_energy", q)
-        self._dynamics("potential_energy")
+        U = Rowwise(self._potential_energy_at, ())
+        return self._evaluate("potential_energy", lambda Q: U(Q) + self.robot.base_rotor_potential, q)
+
+    def _potential_energy_at(self, q: NDArray, out: NDArray) -> None:
         self._position(q)
         mujoco.mj_energyPos(self.model, self.data)
-        return float(self.data.energy[0]) + self._U0
+        out[0] = self.data.energy[0]
 
     # -- per-link quantities (discrepancy localisation) ---------------------------------
 
-    def link_poses(self, q: np.ndarray) -> np.ndarray:
+    def link_poses(self, q: ArrayLike) -> NDArray:
         """World poses of the link frames, body pose @ ``links[i].frame``, (n, 4, 4)."""
-        self._position(q)
+        self._position(self._one("q", q, self.robot.n))
         X = np.tile(np.eye(4), (self.robot.n, 1, 1))
         X[:, :3, :3] = self.data.xmat[1:].reshape(-1, 3, 3)
         X[:, :3, 3] = self.data.xpos[1:]
         return X @ self._link_frames
 
-    def body_state(self, q: np.ndarray) -> BodyState:
+    def body_state(self, q: ArrayLike) -> BodyState:
         """Per-body world quantities as MuJoCo holds them (for discrepancy localisation).
 
         ``link_poses`` (n, 4, 4) = body pose @ ``links[i].frame``; ``mass``, ``com``,
@@ -411,14 +406,14 @@ class MujocoEngine:
         sp = self.link_spatial_inertia(q, include_rotors=True)
         return BodyState(link_poses=self.link_poses(q), mass=sp["mass"], com=sp["com"], inertia=sp["inertia"])
 
-    def link_com(self, q: np.ndarray) -> np.ndarray:
+    def link_com(self, q: ArrayLike) -> NDArray:
         """World centres of mass of the links (link inertial data only, no rotor masses), (n, 3)."""
         if self.massless_links:  # placeholder bodies sit at the links' (zero-mass) centres
-            self._position(q)
+            self._position(self._one("q", q, self.robot.n))
             return self.data.xipos[1:].copy()
         return self.link_spatial_inertia(q)["com"]
 
-    def link_spatial_inertia(self, q: np.ndarray, include_rotors: bool = False) -> dict[str, NDArray]:
+    def link_spatial_inertia(self, q: ArrayLike, include_rotors: bool = False) -> dict[str, NDArray]:
         """Per-link inertial data in base axes: ``mass`` (n,), ``com`` (n, 3), ``inertia`` (n, 3, 3).
 
         ``include_rotors=True``: MuJoCo's bodies as integrated, m = body_mass, c = xipos,
@@ -428,8 +423,8 @@ class MujocoEngine:
         c_l = (m c - m_r p_r) / m_l, I_l = I - m_l S(c_l - c) - m_r S(p_r - c) with
         S(d) = d^T d 1_3 - d d^T, p_r from MuJoCo's body pose.
         """
-        self._dynamics("link_spatial_inertia")
-        self._position(q)
+        self._available("link_spatial_inertia")
+        self._position(self._one("q", q, self.robot.n))
         d, n = self.data, self.robot.n
         m = self.model.body_mass[1:].copy()
         c = d.xipos[1:].copy()

@@ -8,21 +8,23 @@ file), one joint per joint of the internal chain (design.md, "Conventions")::
 
 - Body j carries link j's inertial data re-expressed in the body frame through
   ``link.frame`` (c_B = R c + p, I_B = R I R^T, Siciliano 7.2.1) as
-  ``pin.Inertia(m, c_B, I_B)``; the mass m_m of the rotor of joint j+1 (mounted on body j
-  at joint j+1's frame origin, design.md "Rotors") is folded in with
-  :func:`refmodel.inertia.combine`. The rotor of joint 1 sits on the fixed base: its mass
-  never moves and is left out of the model; only its constant potential energy
-  -m_m1 g0^T p_0 is added back in :meth:`PinocchioEngine.potential_energy`, so that
-  U matches refmodel's U(q) = -sum (m_l g0^T p_l + m_m g0^T p_m).
+  ``pin.Inertia(m, c_B, I_B)``; where the rotor of joint j+1 (mounted on body j at joint
+  j+1's frame origin, design.md "Rotors") has a mass m_m, the body is refmodel's augmented
+  link (:func:`refmodel.bodies.augmented_inertials`). The rotor of joint 1 sits on the
+  fixed base: its mass never moves and is left out of the model; only its constant
+  potential energy (:attr:`refmodel.robot.Robot.base_rotor_potential`) is added back in
+  :meth:`PinocchioEngine.potential_energy`, so that U matches refmodel's
+  U(q) = -sum (m_l g0^T p_l + m_m g0^T p_m).
 - Gravity: ``model.gravity = Motion(g0, 0)``; the end-effector is an operational frame
   on the last joint with placement ``robot.ee``, and link frame i an operational frame on
   joint i with placement ``links[i].frame``.
 - Rotor models (``rotor_model``): ``"armature"`` (default) sets
-  ``model.armature[i] = k_ri^2 I_mi``, the diagonal model Pinocchio's crba/rnea/aba know;
-  ``"full"`` is the exact textbook model (Siciliano 7.1.2): rotor i is a body with tensor
-  I_mi z z^T on body i-1 at joint i's frame, turned by a revolute joint that
-  ``pin.transformJointIntoMimic`` makes mimic joint i with scaling k_ri (rotor angle
-  k_ri q_i), which gives the coupling terms such as k_r2 I_m2 in b_12.
+  ``model.armature[i] = k_ri^2 I_mi`` (:attr:`refmodel.robot.Robot.armature`), the diagonal
+  model Pinocchio's crba/rnea/aba know; ``"full"`` is the exact textbook model (Siciliano
+  7.1.2): rotor i is a body with tensor I_mi z z^T on body i-1 at joint i's frame, turned
+  by a revolute joint that ``pin.transformJointIntoMimic`` makes mimic joint i with
+  scaling k_ri (rotor angle k_ri q_i), which gives the coupling terms such as k_r2 I_m2
+  in b_12.
 
 Convention conversions done here (Pinocchio 4.1 facts checked by experiment and by the
 tests in ``tests/test_pinocchio_adapter.py``):
@@ -32,8 +34,9 @@ tests in ``tests/test_pinocchio_adapter.py``):
 - B from crba is rebuilt from its upper triangle (defensively: crba guarantees only that
   triangle; pin 4.1 happens to fill both).
 - Friction: Pinocchio stores ``model.damping``/``model.friction`` but its algorithms
-  ignore them, so the adapter adds F_v qd + F_s sgn(qd) to rnea's torque and removes it
-  from tau before aba (the Engine protocol's tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g).
+  ignore them, so the adapter adds F_v qd + F_s sgn(qd) (:meth:`refmodel.robot.Robot.friction`)
+  to rnea's torque and removes it from tau before aba (the Engine protocol's
+  tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g).
 - Statics: ``computeStaticTorque(q, fext) = g(q) - sum_k J_k^T f_k`` with f_k the forces
   *on* the bodies, in joint-local axes about the joint origin. The wrench gamma_e is the
   one exerted *by* the end-effector (base axes, moment about p_e), so the force on the
@@ -55,17 +58,33 @@ tests in ``tests/test_pinocchio_adapter.py``):
   ancestors with non-parallel axes (C qd != nonLinearEffects - g inside Pinocchio,
   Mdot != C + C^T; about 1e-3 relative on puma560). There the adapter builds the
   Christoffel C from Pinocchio's own nonLinearEffects by polarisation (exact, see
-  :meth:`PinocchioEngine.coriolis_matrix`).
+  :mod:`adapters.christoffel`).
 
 One configuration per call (arrays of shape (n,)); the engine owns one ``pin.Data`` and is
 therefore not thread-safe. With ``batched=True`` every method also accepts a batch (..., n)
-(``batched`` is then True, and the cross-check hands it whole batches): see
-:mod:`adapters.pinocchio_batch` (rneaInParallel / abaInParallel with a ModelPool, bare
-per-sample calls otherwise).
+(``batched`` is then True, and the cross-check hands it whole batches; see
+:mod:`adapters.batching`). What is evaluated is the same quantity with the same conventions
+converted the same way; what changes is the cost around each call:
+
+- rnea-based quantities (bias = rnea(q, qd, 0), g = rnea(q, 0, 0), tau = rnea + friction)
+  and the armature model's forward dynamics go through Pinocchio's thread pool:
+  ``pin.rneaInParallel(num_threads, pool, q, v, a, out)`` and ``pin.abaInParallel`` with a
+  ``pin.ModelPool``, on (n, N) arrays (one configuration per *column*; checked by
+  experiment with pin 4.1, see tests/test_batched_adapters.py);
+- the others (crba, computeCoriolisMatrix, computeFrameJacobian, forwardKinematics +
+  updateFramePlacement, computeStaticTorque, the energies) are one bare Pinocchio call per
+  sample, the kernel that one configuration runs too: arguments checked once for the
+  whole batch, results written into one preallocated array, B symmetrised once.
+
+Pinocchio 4.1's abaInParallel crashes the process on models with mimic joints (the full
+rotor model), and its serial aba refuses them; there forward dynamics solves
+B qdd = tau - F - h per sample, as for one configuration.
 """
 
 from __future__ import annotations
 
+import functools
+import os
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Literal
@@ -74,14 +93,19 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
+from adapters.batching import Batchable, Rowwise
+from adapters.christoffel import christoffel_from_bias
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
-from refmodel.bodies import BodyState
+from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
-from refmodel.inertia import combine, transform
+from refmodel.inertia import transform
 from refmodel.robot import Inertial, Robot
 
 PinRotorModel = Literal["armature", "full"]
+
+#: Threads of the parallel algorithms in batched mode (the machine's cores, at most 8).
+NUM_THREADS = max(1, min(8, os.cpu_count() or 1))
 
 
 class PinocchioError(RobocheckError, RuntimeError):
@@ -122,7 +146,7 @@ def _pin_inertia(inertial: Inertial) -> pin.Inertia:
                        np.asarray(inertial.inertia, dtype=float))
 
 
-class PinocchioEngine:
+class PinocchioEngine(Batchable):
     """Pinocchio 4.x behind the Engine protocol; ``rotor_model`` "armature" (default) or "full".
 
     Attributes: ``model``/``data`` (the Pinocchio model and its workspace), ``ee_frame``
@@ -132,14 +156,6 @@ class PinocchioEngine:
 
     name = "pinocchio"
     rotor_models = ("armature", "full")
-    #: True on an engine built with ``batched=True``: every method then accepts a batch.
-    batched = False
-    #: The constructor takes ``batched`` (see :func:`adapters.registry.make_engine`).
-    batch_option = True
-    #: Set by the constructor when ``batched``: :func:`adapters.pinocchio_batch.call` (takes array-likes).
-    _batch: Callable[..., NDArray]
-    #: Created on first use by :func:`adapters.pinocchio_batch._pool`.
-    _model_pool: pin.ModelPool
 
     def __init__(self, robot: Robot, rotor_model: PinRotorModel = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -148,12 +164,10 @@ class PinocchioEngine:
             )
         self.robot = robot
         self.rotor_model: PinRotorModel = rotor_model
+        self.batched = batched
+        self._pool: pin.ModelPool | None = None  # of the parallel algorithms, made on first use
         n = robot.n
-        self._Fv = np.array([j.viscous_friction for j in robot.joints], dtype=float)
-        self._Fs = np.array([j.coulomb_friction for j in robot.joints], dtype=float)
-        r1 = robot.joints[0].rotor
-        # U of the rotor on the fixed base (never moves): -m_m1 g0^T p_0.
-        self._U0 = -(r1.mass if r1 else 0.0) * float(robot.joints[0].placement[:3, 3] @ robot.gravity)
+        augmented, rotor_masses = augmented_inertials(robot), robot.rotor_masses
         with _translate(f"building the model of robot {robot.name!r}"):
             model = pin.Model()
             model.name = robot.name
@@ -164,13 +178,11 @@ class PinocchioEngine:
             for i, (joint, link) in enumerate(zip(robot.joints, robot.links)):
                 jm = pin.JointModelRZ() if joint.kind == "revolute" else pin.JointModelPZ()
                 jid = model.addJoint(parent, jm, _se3(joint.placement), joint.name or f"joint{i + 1}")
-                parts = [(link.inertial, link.frame)]
-                nxt = robot.joints[i + 1].rotor if i + 1 < n else None
-                if nxt is not None and nxt.mass:
-                    parts.append((Inertial(float(nxt.mass), np.zeros(3), np.zeros((3, 3))),
-                                  robot.joints[i + 1].placement))
-                body = combine(parts) if len(parts) > 1 else transform(link.inertial, link.frame)
-                self._link_inertias.append(_pin_inertia(transform(link.inertial, link.frame)))
+                own = transform(link.inertial, link.frame)
+                # the augmented link where body i carries a rotor mass; else the link itself
+                # (combining a single part would round its centre of mass, m c / m)
+                body = augmented[i] if i + 1 < n and rotor_masses[i + 1] != 0 else own
+                self._link_inertias.append(_pin_inertia(own))
                 model.appendBodyToJoint(jid, _pin_inertia(body), pin.SE3.Identity())
                 self.joint_ids.append(jid)
                 parent = jid
@@ -183,19 +195,12 @@ class PinocchioEngine:
             self._base_model = model.copy()
             self._mimic = False  # True once rotor bodies driven by mimic joints are added
             if rotor_model == "armature":
-                model.armature = np.array(
-                    [j.rotor.gear_ratio**2 * j.rotor.inertia if j.rotor else 0.0 for j in robot.joints]
-                )
+                model.armature = robot.armature
             else:
                 model = self._add_rotor_bodies(model)
             self.model = model
             self.data = model.createData()
             self._base_data = self._base_model.createData()
-        if batched:
-            from adapters import pinocchio_batch
-
-            self.batched = True
-            self._batch = pinocchio_batch.call
 
     def _add_rotor_bodies(self, model: pin.Model) -> pin.Model:
         """Full rotor model: rotor i = body I_m z z^T on body i-1 at joint i, mimicking joint i by k_r."""
@@ -215,161 +220,190 @@ class PinocchioEngine:
         return model
 
     # ------------------------------------------------------------------ helpers
-    def _vec(self, name: str, x: ArrayLike) -> NDArray:
-        arr = as_batch(name, x, (self.robot.n,))
+    def _one(self, name: str, x: ArrayLike, size: int) -> NDArray:
+        arr = as_batch(name, x, (size,))
         if arr.ndim != 1:
-            raise ShapeError(f"{name}: expected one configuration of shape ({self.robot.n},), got {arr.shape}")
+            what = "wrench" if name == "wrench" else "configuration"
+            raise ShapeError(f"{name}: expected one {what} of shape ({size},), got {arr.shape}")
         return np.ascontiguousarray(arr)
 
-    def _friction(self, qd: NDArray) -> NDArray:
-        """F_v qd + F_s sgn(qd): not modelled by Pinocchio's algorithms, added by the adapter."""
-        return self._Fv * qd + self._Fs * np.sign(qd)
+    @staticmethod
+    def _per_sample(what: str, kernel: Callable[..., None], shape: tuple[int, ...]) -> Rowwise:
+        """``kernel`` per sample (:class:`adapters.batching.Rowwise`), Pinocchio's errors translated as ``what``."""
+        return Rowwise(kernel, shape, guard=functools.partial(_translate, what))
+
+    def _parallel(self, algorithm: str, Q: NDArray, V: NDArray, X: NDArray) -> NDArray:
+        """rneaInParallel or abaInParallel on rows (N, n): one configuration per column of (n, N) arrays."""
+        if self._pool is None:
+            self._pool = pin.ModelPool(self.model, NUM_THREADS)
+        out = np.empty((self.robot.n, len(Q)), order="F")
+        with _translate(algorithm):
+            getattr(pin, algorithm)(NUM_THREADS, self._pool, np.asfortranarray(Q.T), np.asfortranarray(V.T),
+                                    np.asfortranarray(X.T), out)
+        return out.T
 
     # ------------------------------------------------------------------ kinematics
     def fk(self, q: ArrayLike) -> NDArray:
-        """End-effector pose T_e^b (4, 4): ``data.oMf[ee]`` after framesForwardKinematics."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "fk", q)
-        q = self._vec("q", q)
-        with _translate("framesForwardKinematics"):
-            pin.framesForwardKinematics(self.model, self.data, q)
-            return np.array(self.data.oMf[self.ee_frame].homogeneous)
+        """End-effector pose T_e^b (4, 4): forwardKinematics + updateFramePlacement of the end-effector frame."""
+        return self._evaluate("fk", self._per_sample("forwardKinematics", self._fk_at, (4, 4)), q)
+
+    def _fk_at(self, q: NDArray, out: NDArray) -> None:
+        pin.forwardKinematics(self.model, self.data, q)
+        out[:] = pin.updateFramePlacement(self.model, self.data, self.ee_frame).homogeneous
 
     def jacobian(self, q: ArrayLike) -> NDArray:
         """[J_P; J_O] (6, n) of the end-effector origin in base axes (LOCAL_WORLD_ALIGNED)."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "jacobian", q)
-        q = self._vec("q", q)
-        with _translate("computeFrameJacobian"):
-            J = pin.computeFrameJacobian(self.model, self.data, q, self.ee_frame, pin.LOCAL_WORLD_ALIGNED)
-        # eigenpy turns a 6x1 matrix into a vector of shape (6,): keep (6, n) for n = 1 too
-        return np.array(J).reshape(6, self.robot.n)
+        J = self._per_sample("computeFrameJacobian", self._jacobian_at, (6, self.robot.n))
+        return self._evaluate("jacobian", J, q)
+
+    def _jacobian_at(self, q: NDArray, out: NDArray) -> None:
+        J = pin.computeFrameJacobian(self.model, self.data, q, self.ee_frame, pin.LOCAL_WORLD_ALIGNED)
+        out[:] = J if J.ndim == 2 else J[:, None]  # eigenpy turns a 6x1 matrix into a vector of shape (6,)
 
     # ------------------------------------------------------------------ dynamics
     def mass_matrix(self, q: ArrayLike) -> NDArray:
         """B(q) (n, n) from crba, rebuilt symmetric from its upper triangle."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "mass_matrix", q)
-        q = self._vec("q", q)
-        with _translate("crba"):
-            M = np.array(pin.crba(self.model, self.data, q))
-        return np.triu(M) + np.triu(M, 1).T
+        return self._evaluate("mass_matrix", self._mass_matrices, q)
+
+    def _mass_matrices(self, Q: NDArray) -> NDArray:
+        B = self._per_sample("crba", self._crba_at, (self.robot.n,) * 2)(Q)
+        upper = np.triu(np.ones(B.shape[1:], dtype=bool))
+        return np.where(upper, B, np.swapaxes(B, -1, -2))
+
+    def _crba_at(self, q: NDArray, out: NDArray) -> None:
+        out[:] = pin.crba(self.model, self.data, q)
 
     def bias(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
-        """C(q, qd) qd + g(q) (n,): nonLinearEffects (no friction)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "bias", q, qd)
-        q, qd = self._vec("q", q), self._vec("qd", qd)
+        """C(q, qd) qd + g(q) (n,), no friction: nonLinearEffects (a batch: rneaInParallel(q, qd, 0))."""
+        return self._evaluate("bias", lambda Q, V: self._parallel("rneaInParallel", Q, V, np.zeros_like(Q)),
+                              q, qd, one=self._nonlinear_effects)
+
+    def _nonlinear_effects(self, q: NDArray, qd: NDArray) -> NDArray:
         with _translate("nonLinearEffects"):
             return np.array(pin.nonLinearEffects(self.model, self.data, q, qd))
 
     def gravity(self, q: ArrayLike) -> NDArray:
-        """g(q) = (dU/dq)^T (n,): computeGeneralizedGravity."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "gravity", q)
-        q = self._vec("q", q)
+        """g(q) = (dU/dq)^T (n,): computeGeneralizedGravity (a batch: rneaInParallel(q, 0, 0))."""
+        return self._evaluate("gravity", self._gravities, q, one=self._gravity)
+
+    def _gravity(self, q: NDArray) -> NDArray:
         with _translate("computeGeneralizedGravity"):
             return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+
+    def _gravities(self, Q: NDArray) -> NDArray:
+        Z = np.zeros_like(Q)
+        return self._parallel("rneaInParallel", Q, Z, Z)
 
     def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
         """Christoffel C(q, qd) (n, n): computeCoriolisMatrix (full rotor model: polarisation of h).
 
         With mimic joints (full rotor model) computeCoriolisMatrix of Pinocchio 4.1 is wrong
         (see the module docstring); there the columns come from nonLinearEffects,
-        h(q, qd) = C(q, qd) qd + g with C qd = Gamma(qd, qd) quadratic and symmetric, so
-
-            C[:, j] = (h(q, qd + s e_j) - h(q, qd - s e_j)) / (4 s)
-
-        exactly (up to rounding; s = max(1, |qd|_inf)).
+        h(q, qd) = C(q, qd) qd + g, by :func:`adapters.christoffel.christoffel_from_bias`
+        with the step s = max(1, |qd|_inf): C[:, j] = (h(q, qd + s e_j) - h(q, qd - s e_j)) / (4 s).
         """
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "coriolis_matrix", q, qd)
-        q, qd = self._vec("q", q), self._vec("qd", qd)
+        what = "nonLinearEffects (Coriolis matrix of the full rotor model)" if self._mimic else "computeCoriolisMatrix"
+        return self._evaluate("coriolis_matrix", self._per_sample(what, self._coriolis_at, (self.robot.n,) * 2), q, qd)
+
+    def _coriolis_at(self, q: NDArray, qd: NDArray, out: NDArray) -> None:
+        m, d = self.model, self.data
         if not self._mimic:
-            with _translate("computeCoriolisMatrix"):
-                return np.array(pin.computeCoriolisMatrix(self.model, self.data, q, qd))
-        n = self.robot.n
-        s = max(1.0, float(np.max(np.abs(qd))))
-        C = np.empty((n, n))
-        with _translate("nonLinearEffects (Coriolis matrix of the full rotor model)"):
-            for j in range(n):
-                e = np.zeros(n)
-                e[j] = s
-                hp = np.array(pin.nonLinearEffects(self.model, self.data, q, qd + e))
-                hm = np.array(pin.nonLinearEffects(self.model, self.data, q, qd - e))
-                C[:, j] = (hp - hm) / (4.0 * s)
-        return C
+            out[:] = pin.computeCoriolisMatrix(m, d, q, qd)
+            return
+
+        def h(v: NDArray, h_v: NDArray) -> None:
+            h_v[:] = pin.nonLinearEffects(m, d, q, v)
+
+        christoffel_from_bias(h, qd, step=max(1.0, float(np.max(np.abs(qd)))), out=out)
 
     def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> NDArray:
-        """tau = B qdd + C qd + g (rnea) + F_v qd + F_s sgn(qd) (added here), (n,)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(qdd) > 1):
-            return self._batch(self, "inverse_dynamics", q, qd, qdd)
-        q, qd, qdd = self._vec("q", q), self._vec("qd", qd), self._vec("qdd", qdd)
+        """tau = B qdd + C qd + g (rnea; a batch: rneaInParallel) + F_v qd + F_s sgn(qd) (added here), (n,)."""
+        return self._evaluate("inverse_dynamics",
+                              lambda Q, V, A: self._parallel("rneaInParallel", Q, V, A) + self.robot.friction(V),
+                              q, qd, qdd, one=self._rnea)
+
+    def _rnea(self, q: NDArray, qd: NDArray, qdd: NDArray) -> NDArray:
         with _translate("rnea"):
             tau = np.array(pin.rnea(self.model, self.data, q, qd, qdd))
-        return tau + self._friction(qd)
+        return tau + self.robot.friction(qd)
 
     def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> NDArray:
-        """qdd = B^-1 (tau - F_v qd - F_s sgn(qd) - C qd - g): aba (full rotor model: crba + solve)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1 or np.ndim(tau) > 1):
-            return self._batch(self, "forward_dynamics", q, qd, tau)
-        q, qd, tau = self._vec("q", q), self._vec("qd", qd), self._vec("tau", tau)
-        rhs = tau - self._friction(qd)
-        if not self._mimic:
-            with _translate("aba"):
-                return np.array(pin.aba(self.model, self.data, q, qd, rhs))
+        """qdd = B^-1 (tau - F_v qd - F_s sgn(qd) - C qd - g): aba (a batch: abaInParallel).
+
+        Full rotor model (mimic joints): B qdd = tau - F - h solved per sample (:meth:`_solve_at`).
+        """
+        if self._mimic:
+            return self._evaluate("forward_dynamics", Rowwise(self._solve_at, (self.robot.n,)), q, qd, tau)
+        return self._evaluate("forward_dynamics",
+                              lambda Q, V, T: self._parallel("abaInParallel", Q, V, T - self.robot.friction(V)),
+                              q, qd, tau, one=self._aba)
+
+    def _aba(self, q: NDArray, qd: NDArray, tau: NDArray) -> NDArray:
+        rhs = tau - self.robot.friction(qd)
+        with _translate("aba"):
+            return np.array(pin.aba(self.model, self.data, q, qd, rhs))
+
+    def _solve_at(self, q: NDArray, qd: NDArray, tau: NDArray, out: NDArray) -> None:
+        """B qdd = tau - F - h with Pinocchio's B (crba) and h (nonLinearEffects), by Cholesky."""
+        rhs = tau - self.robot.friction(qd)
         B = self.mass_matrix(q)
         h = self.bias(q, qd)
         try:
             L = np.linalg.cholesky(B)
         except np.linalg.LinAlgError as e:
             raise PinocchioError(f"pinocchio: forward_dynamics: B(q) from crba is not positive definite: {e}") from e
-        return np.linalg.solve(L.T, np.linalg.solve(L, rhs - h))
+        out[:] = np.linalg.solve(L.T, np.linalg.solve(L, rhs - h))
 
     def static_torque(self, q: ArrayLike, wrench: ArrayLike) -> NDArray:
         """tau = J^T gamma_e (n,): computeStaticTorque with the reaction -gamma_e, minus g(q)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(wrench) > 1):
-            return self._batch(self, "static_torque", q, wrench)
-        q = self._vec("q", q)
-        gamma = as_batch("wrench", wrench, (6,))
-        if gamma.ndim != 1:
-            raise ShapeError(f"wrench: expected one wrench of shape (6,), got {gamma.shape}")
-        with _translate("computeStaticTorque"):
-            pin.framesForwardKinematics(self.model, self.data, q)
-            R_e = self.data.oMf[self.ee_frame].rotation
-            frame = self.model.frames[self.ee_frame]
+        return self._evaluate("static_torque", lambda Q, W: self._static_torques(Q, W) - self._gravities(Q),
+                              q, wrench, one=lambda q, w: self._static_torques(q[None], w[None])[0] - self._gravity(q))
+
+    def _static_torques(self, Q: NDArray, W: NDArray) -> NDArray:
+        """g + J^T gamma_e per row: computeStaticTorque, the force on the end-effector's joint in one reused vector."""
+        m, d, f = self.model, self.data, self.ee_frame
+        frame = m.frames[f]
+        fext = pin.StdVec_Force()
+        for _ in range(m.njoints):
+            fext.append(pin.Force.Zero())
+
+        def kernel(q: NDArray, gamma: NDArray, out: NDArray) -> None:
+            pin.forwardKinematics(m, d, q)
+            R_e = pin.updateFramePlacement(m, d, f).rotation
             f_ee = pin.Force(-(R_e.T @ gamma[:3]), -(R_e.T @ gamma[3:]))  # on the body, ee axes, about p_e
-            fext = pin.StdVec_Force()
-            for _ in range(self.model.njoints):
-                fext.append(pin.Force.Zero())
             fext[frame.parentJoint] = frame.placement.act(f_ee)
-            tau = np.array(pin.computeStaticTorque(self.model, self.data, q, fext))
-            return tau - np.array(pin.computeGeneralizedGravity(self.model, self.data, q))
+            out[:] = pin.computeStaticTorque(m, d, q, fext)
+
+        return self._per_sample("computeStaticTorque", kernel, (self.robot.n,))(Q, W)
 
     def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float | NDArray:
-        """T = 1/2 qd^T B qd: computeKineticEnergy (armature included by Pinocchio 4.1)."""
-        if self.batched and (np.ndim(q) > 1 or np.ndim(qd) > 1):
-            return self._batch(self, "kinetic_energy", q, qd)
-        q, qd = self._vec("q", q), self._vec("qd", qd)
+        """T = 1/2 qd^T B qd: computeKineticEnergy (armature included by Pinocchio 4.1).
+
+        Full rotor model (mimic joints): T = sum_k 1/2 v_k^T I_k v_k over all bodies.
+        """
+        what = "forwardKinematics (kinetic energy of the full rotor model)" if self._mimic else "computeKineticEnergy"
+        return self._evaluate("kinetic_energy", self._per_sample(what, self._kinetic_energy_at, ()), q, qd)
+
+    def _kinetic_energy_at(self, q: NDArray, qd: NDArray, out: NDArray) -> None:
+        m, d = self.model, self.data
         if not self._mimic:
-            with _translate("computeKineticEnergy"):
-                return float(pin.computeKineticEnergy(self.model, self.data, q, qd))
-        with _translate("forwardKinematics (kinetic energy of the full rotor model)"):
-            pin.forwardKinematics(self.model, self.data, q, qd)
-            return float(sum(0.5 * self.model.inertias[k].vtiv(self.data.v[k]) for k in range(1, self.model.njoints)))
+            out[0] = pin.computeKineticEnergy(m, d, q, qd)
+            return
+        pin.forwardKinematics(m, d, q, qd)
+        out[0] = sum(0.5 * m.inertias[k].vtiv(d.v[k]) for k in range(1, m.njoints))
 
     def potential_energy(self, q: ArrayLike) -> float | NDArray:
         """U(q) = -sum m g0^T p_c: computePotentialEnergy, plus the base rotor's constant term."""
-        if self.batched and np.ndim(q) > 1:
-            return self._batch(self, "potential_energy", q)
-        q = self._vec("q", q)
-        with _translate("computePotentialEnergy"):
-            return float(pin.computePotentialEnergy(self._base_model, self._base_data, q)) + self._U0
+        U = self._per_sample("computePotentialEnergy", self._potential_energy_at, ())
+        return self._evaluate("potential_energy", lambda Q: U(Q) + self.robot.base_rotor_potential, q)
+
+    def _potential_energy_at(self, q: NDArray, out: NDArray) -> None:
+        out[0] = pin.computePotentialEnergy(self._base_model, self._base_data, q)
 
     # ------------------------------------------------------------------ per-link quantities
     def link_poses(self, q: ArrayLike) -> NDArray:
         """World poses T_i^b of the link frames, (n, 4, 4)."""
-        q = self._vec("q", q)
+        q = self._one("q", q, self.robot.n)
         with _translate("framesForwardKinematics"):
             pin.framesForwardKinematics(self.model, self.data, q)
             return np.stack([self.data.oMf[f].homogeneous for f in self.link_frames])
@@ -398,7 +432,7 @@ class PinocchioEngine:
         gives the bodies Pinocchio actually integrates (link i plus the mass of the rotor
         of joint i+1; rotor spin bodies of the full model not included).
         """
-        q = self._vec("q", q)
+        q = self._one("q", q, self.robot.n)
         with _translate("forwardKinematics"):
             pin.forwardKinematics(self.model, self.data, q)
             local = [self.model.inertias[j] for j in self.joint_ids] if include_rotors else self._link_inertias

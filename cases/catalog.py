@@ -33,7 +33,7 @@ URDF_ROBOTS: dict[str, tuple[str, str | None, str]] = {
 
 @dataclass(frozen=True)
 class CaseInfo:
-    """One bundled robot: its name, file, source and how many joints it has."""
+    """One bundled robot: its name, file, kind (textbook or URDF), source and end-effector link."""
 
     name: str
     path: Path

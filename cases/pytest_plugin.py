@@ -42,6 +42,28 @@ _state: dict[str, Any] = {"profile": None, "engines": None, "ids": set(), "durat
                           "stop": None}
 
 
+def _is_hypothesis_ci(profile: Any) -> bool:
+    """Whether ``profile`` is Hypothesis' built-in ``ci`` profile.
+
+    Hypothesis documents it (``hypothesis.settings``, "Built-in profiles") as its ``default``
+    profile with ``derandomize=True, deadline=None, database=None, print_blob=True,
+    suppress_health_check=[HealthCheck.too_slow]``. It is recognised by every setting (the
+    keyword arguments of :class:`hypothesis.settings`) being equal to that, over the
+    ``default`` profile as registered now or as documented (in case the project replaced it).
+    """
+    import inspect
+
+    from hypothesis import HealthCheck, Phase, Verbosity, settings
+
+    over_registered = settings(settings.get_profile("default"), derandomize=True, deadline=None, database=None,
+                               print_blob=True, suppress_health_check=[HealthCheck.too_slow])
+    over_documented = settings(over_registered, max_examples=100, verbosity=Verbosity.normal, phases=tuple(Phase),
+                               stateful_step_count=50, report_multiple_bugs=True)
+    names = [p.name for p in inspect.signature(settings).parameters.values() if p.kind is p.KEYWORD_ONLY]
+    return any(all(getattr(profile, name) == getattr(builtin, name) for name in names)
+               for builtin in (over_registered, over_documented))
+
+
 def register_profiles() -> None:
     """Register the ``dev``, ``ci`` and ``thorough`` profiles.
 
@@ -49,7 +71,6 @@ def register_profiles() -> None:
     built-in ``ci`` profile (100 examples) is replaced by robocheck's (200 examples).
     """
     from hypothesis import HealthCheck, Phase, settings
-    from hypothesis import _settings as hypothesis_settings
     from hypothesis.errors import InvalidArgument
 
     # No explain phase: it re-runs the shrunk example under a tracer (slow); the counterexample
@@ -65,13 +86,12 @@ def register_profiles() -> None:
         "ci": {"max_examples": 200, "derandomize": True, "database": None, **common},
         "thorough": {"max_examples": 10_000, **common},
     }
-    builtin = getattr(hypothesis_settings, "CI", None)
     for name, kwargs in profiles.items():
         try:
             existing = settings.get_profile(name)
         except InvalidArgument:
             existing = None
-        if existing is None or existing is builtin:
+        if existing is None or _is_hypothesis_ci(existing):
             settings.register_profile(name, **kwargs)
 
 

@@ -11,8 +11,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from refmodel.errors import ShapeError
 
-FloatArray = NDArray[np.float64]
-
 
 def as_batch(name: str, value: ArrayLike, tail: tuple[int, ...], *, complex_ok: bool = False) -> NDArray:
     """Return ``value`` as an array whose trailing axes are ``tail``.

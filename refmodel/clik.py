@@ -199,10 +199,27 @@ class _Task:
         return np.concatenate([e_P, e_O]), J, T[:3, :3], R_d
 
 
-def _result(ts: list, qs: list, es: list, qds: list, tol: float) -> ClikResult:
-    e = np.array(es)
-    converged = bool(np.linalg.norm(e[-1]) <= tol)
-    return ClikResult(t=np.array(ts), q=np.array(qs), e=e, converged=converged, qd=np.array(qds))
+class _History:
+    """The samples (t, q, e, qd) of a run, one per step, turned into a :class:`ClikResult`."""
+
+    def __init__(self) -> None:
+        self.ts: list[float] = []
+        self.qs: list[NDArray] = []
+        self.es: list[NDArray] = []
+        self.qds: list[NDArray] = []
+
+    def add(self, t: float, q: NDArray, e: NDArray, qd: NDArray) -> None:
+        """Record one step (q and qd copied)."""
+        self.ts.append(t)
+        self.qs.append(q.copy())
+        self.es.append(e)
+        self.qds.append(qd.copy())
+
+    def result(self, tol: float) -> ClikResult:
+        """The run as arrays; converged when the final error norm is at most ``tol``."""
+        e = np.array(self.es)
+        converged = bool(np.linalg.norm(e[-1]) <= tol)
+        return ClikResult(t=np.array(self.ts), q=np.array(self.qs), e=e, converged=converged, qd=np.array(self.qds))
 
 
 def _check_run(robot: Robot, q0: ArrayLike, dt: float, steps: int) -> NDArray:
@@ -248,7 +265,7 @@ def clik(
     m = task.m
     Kmat = _gain("K", K, m)
     rate = _callable(xd_dot, (m,))
-    ts, qs, es, qds = [], [], [], []
+    history = _History()
     for k in range(int(steps) + 1):
         t = k * dt
         e, J, R_e, R_d = task.at(q, t)
@@ -264,12 +281,9 @@ def clik(
             if L is not None:
                 u = np.concatenate([u[:3], L.T @ u[3:]])
             qd = J.T @ u
-        ts.append(t)
-        qs.append(q.copy())
-        es.append(e)
-        qds.append(qd)
+        history.add(t, q, e, qd)
         q = q + qd * dt
-    return _result(ts, qs, es, qds, tol)
+    return history.result(tol)
 
 
 def clik_second_order(
@@ -314,7 +328,7 @@ def clik_second_order(
     m = task.m
     KP, KD = _gain("K_P", K_P, m), _gain("K_D", K_D, m)
     rate, acc = _callable(xd_dot, (m,)), _callable(xdd_d, (m,))
-    ts, qs, es, qds = [], [], [], []
+    history = _History()
     for k in range(int(steps) + 1):
         t = k * dt
         e, J, _, _ = task.at(q, t)
@@ -322,9 +336,6 @@ def clik_second_order(
         e_dot = as_batch("xd_dot", rate(t), (m,)) - J @ qd
         a = as_batch("xdd_d", acc(t), (m,)) + KD @ e_dot + KP @ e - Jdot @ qd
         qdd = pinv(J) @ a
-        ts.append(t)
-        qs.append(q.copy())
-        es.append(e)
-        qds.append(qd.copy())
+        history.add(t, q, e, qd)
         q, qd = q + qd * dt, qd + qdd * dt
-    return _result(ts, qs, es, qds, tol)
+    return history.result(tol)

@@ -45,8 +45,13 @@ def inertia_matrix_dot(
 
 
 def christoffel(robot: Robot, q: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
-    """Christoffel symbols of the first kind c[..., i, j, k], shape (..., n, n, n)."""
+    """Christoffel symbols of the first kind c[..., i, j, k] (seed 003, "Elements of C"), shape (..., n, n, n).
+
+    c_ijk = 1/2 (db_ij/dq_k + db_ik/dq_j - db_jk/dq_i): i the row of C (the joint whose
+    torque it is), j its column, k the velocity qd_k it multiplies (c_ij = sum_k c_ijk qd_k).
+    """
     D = inertia_matrix_derivative(robot, q, rotor_model)  # D_ijk = db_ij/dq_k
+    # c_ijk = 1/2 (D_ijk + D_ikj - D_jki): swapaxes gives [i, j, k] -> D_ikj, moveaxis D_jki
     return 0.5 * (D + np.swapaxes(D, -1, -2) - np.moveaxis(D, -1, -3))
 
 

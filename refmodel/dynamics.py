@@ -18,24 +18,20 @@ from numpy.typing import ArrayLike, NDArray
 
 from refmodel._arrays import as_batch
 from refmodel.coriolis import coriolis_matrix
-from refmodel.jacobians import jacobian
 from refmodel.kinematics import check_q
 from refmodel.lagrange import RotorModel, gravity, inertia_matrix
 from refmodel.robot import Robot
+from refmodel.statics import static_torque
 
 
 def friction(robot: Robot, qd: ArrayLike) -> NDArray:
-    """F_v qd + F_s sgn(qd) (diagonal viscous and Coulomb coefficients), shape (..., n)."""
+    """F_v qd + F_s sgn(qd), diagonal viscous and Coulomb coefficients (seed 003, "Equations
+    of motion"), shape (..., n).
+
+    ``qd`` (..., n) in rad/s or m/s; N m or N out (:meth:`refmodel.robot.Robot.friction`).
+    """
     qd = check_q(robot, qd, "qd")
-    Fv = np.array([j.viscous_friction for j in robot.joints])
-    Fs = np.array([j.coulomb_friction for j in robot.joints])
-    return Fv * qd + Fs * np.sign(qd)
-
-
-def contact_torque(robot: Robot, q: ArrayLike, h_e: ArrayLike) -> NDArray:
-    """J^T(q) h_e: torques balancing the end-effector wrench h_e = [f; mu], shape (..., n)."""
-    h_e = as_batch("h_e", h_e, (6,))
-    return np.einsum("...ij,...i->...j", jacobian(robot, q), h_e)
+    return robot.friction(qd)
 
 
 def bias(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
@@ -48,10 +44,14 @@ def bias(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "f
 def nonlinear_torque(
     robot: Robot, q: ArrayLike, qd: ArrayLike, h_e: ArrayLike | None = None, rotor_model: RotorModel = "full"
 ) -> NDArray:
-    """tau' = C qd + F_v qd + F_s sgn(qd) + g + J^T h_e, shape (..., n)."""
+    """tau' = C qd + F_v qd + F_s sgn(qd) + g + J^T h_e, shape (..., n).
+
+    ``h_e`` (..., 6) the end-effector wrench on the environment (None: no contact); the
+    contact term J^T h_e is :func:`refmodel.statics.static_torque`.
+    """
     t = bias(robot, q, qd, rotor_model) + friction(robot, qd)
     if h_e is not None:
-        t = t + contact_torque(robot, q, h_e)
+        t = t + static_torque(robot, q, as_batch("h_e", h_e, (6,)))
     return t
 
 
@@ -63,7 +63,8 @@ def inverse_dynamics(
     h_e: ArrayLike | None = None,
     rotor_model: RotorModel = "full",
 ) -> NDArray:
-    """tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g + J^T h_e, shape (..., n)."""
+    """tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g + J^T h_e (seed 003, "Inverse dynamics"),
+    shape (..., n)."""
     qdd = check_q(robot, qdd, "qdd")
     B = inertia_matrix(robot, q, rotor_model)
     return np.einsum("...ij,...j->...i", B, qdd) + nonlinear_torque(robot, q, qd, h_e, rotor_model)
@@ -77,7 +78,8 @@ def forward_dynamics(
     h_e: ArrayLike | None = None,
     rotor_model: RotorModel = "full",
 ) -> NDArray:
-    """qdd = B^-1(q) (tau - tau'(q, qd)), by a Cholesky-backed solve, shape (..., n)."""
+    """qdd = B^-1(q) (tau - tau'(q, qd)) (seed 003, "Direct dynamics"), by an LU solve per
+    sample, shape (..., n)."""
     tau = check_q(robot, tau, "tau")
     B = inertia_matrix(robot, q, rotor_model)
     rhs = tau - nonlinear_torque(robot, q, qd, h_e, rotor_model)

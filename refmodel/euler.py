@@ -42,6 +42,8 @@ or 3 pi/2 (branch -1) (RPY), and R is reproduced to rounding error.
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -64,6 +66,24 @@ def _check_branch(branch: int) -> int:
     if branch not in (1, -1):
         raise OptionError(f"branch: expected +1 or -1, got {branch!r}")
     return int(branch)
+
+
+def _outer_angles(
+    R: NDArray, b: int, theta: NDArray, s: NDArray, *, column: int, psi_from: tuple[tuple[int, int], tuple[int, int]]
+) -> NDArray:
+    """(varphi, vartheta, psi) (..., 3) of R once vartheta is known (ZYZ and RPY alike).
+
+    varphi = Atan2(b r_2k, b r_1k) from column k = ``column`` of R (the first rotation is
+    about z0 in both), or 0 where ``s`` (|sin vartheta| for ZYZ, |cos vartheta| for RPY)
+    is at or below SINGULAR_TOL; psi from the residual rotation M = R_y(vartheta)^T
+    R_z(varphi)^T R, psi = Atan2(M[psi_from[0]], M[psi_from[1]]) (module docstring).
+    """
+    singular = s <= SINGULAR_TOL
+    phi = np.where(singular, 0.0, np.arctan2(b * R[..., 1, column], b * R[..., 0, column]))
+    M = Ry(-theta) @ Rz(-phi) @ R
+    (i1, j1), (i2, j2) = psi_from
+    psi = np.arctan2(M[..., i1, j1], M[..., i2, j2])
+    return np.stack([phi, theta, psi], axis=-1)
 
 
 def zyz_to_matrix(phi: ArrayLike) -> NDArray:
@@ -96,11 +116,7 @@ def matrix_to_zyz(R: ArrayLike, branch: int = 1) -> NDArray:
     R = as_batch("R", R, (3, 3))
     s = np.hypot(R[..., 0, 2], R[..., 1, 2])
     theta = np.arctan2(b * s, R[..., 2, 2])
-    singular = s <= SINGULAR_TOL
-    phi = np.where(singular, 0.0, np.arctan2(b * R[..., 1, 2], b * R[..., 0, 2]))
-    M = Ry(-theta) @ Rz(-phi) @ R  # = Rz(psi)
-    psi = np.arctan2(M[..., 1, 0], M[..., 0, 0])
-    return np.stack([phi, theta, psi], axis=-1)
+    return _outer_angles(R, b, theta, s, column=2, psi_from=((1, 0), (0, 0)))  # residual Rz(psi)
 
 
 def rpy_to_matrix(phi: ArrayLike) -> NDArray:
@@ -135,11 +151,21 @@ def matrix_to_rpy(R: ArrayLike, branch: int = 1) -> NDArray:
     theta = np.arctan2(-R[..., 2, 0], b * c)
     if b == -1:
         theta = np.where(theta < 0.0, theta + 2.0 * np.pi, theta)
-    singular = c <= SINGULAR_TOL
-    phi = np.where(singular, 0.0, np.arctan2(b * R[..., 1, 0], b * R[..., 0, 0]))
-    M = Ry(-theta) @ Rz(-phi) @ R  # = Rx(psi)
-    psi = np.arctan2(M[..., 2, 1], M[..., 1, 1])
-    return np.stack([phi, theta, psi], axis=-1)
+    return _outer_angles(R, b, theta, c, column=0, psi_from=((2, 1), (1, 1)))  # residual Rx(psi)
+
+
+def _rate_matrix(phi: ArrayLike, last: Literal["z", "x"]) -> NDArray:
+    """T(phi) = [z0, Rz(varphi) y, Rz(varphi) Ry(vartheta) e] (..., 3, 3), e = z (ZYZ) or x (RPY).
+
+    The third column is [c_f s_t, s_f s_t, c_t] for e = z and [c_f c_t, s_f c_t, -s_t] for
+    e = x; ``phi`` (..., 3) in rad (complex accepted).
+    """
+    phi = as_batch("phi", phi, (3,), complex_ok=True)
+    f, t = phi[..., 0], phi[..., 1]
+    cf, sf, ct, st = np.cos(f), np.sin(f), np.cos(t), np.sin(t)
+    z, o = np.zeros_like(cf), np.ones_like(cf)
+    e0, e1, e2 = (cf * st, sf * st, ct) if last == "z" else (cf * ct, sf * ct, -st)
+    return np.stack([np.stack([z, -sf, e0], -1), np.stack([z, cf, e1], -1), np.stack([o, z, e2], -1)], -2)
 
 
 def zyz_rate_matrix(phi: ArrayLike) -> NDArray:
@@ -152,13 +178,7 @@ def zyz_rate_matrix(phi: ArrayLike) -> NDArray:
 
     ``phi`` (..., 3) in rad (complex accepted); returns (..., 3, 3), omega in base axes.
     """
-    phi = as_batch("phi", phi, (3,), complex_ok=True)
-    f, t = phi[..., 0], phi[..., 1]
-    cf, sf, ct, st = np.cos(f), np.sin(f), np.cos(t), np.sin(t)
-    z, o = np.zeros_like(cf), np.ones_like(cf)
-    return np.stack(
-        [np.stack([z, -sf, cf * st], -1), np.stack([z, cf, sf * st], -1), np.stack([o, z, ct], -1)], -2
-    )
+    return _rate_matrix(phi, "z")
 
 
 def rpy_rate_matrix(phi: ArrayLike) -> NDArray:
@@ -172,10 +192,4 @@ def rpy_rate_matrix(phi: ArrayLike) -> NDArray:
 
     ``phi`` (..., 3) in rad (complex accepted); returns (..., 3, 3), omega in base axes.
     """
-    phi = as_batch("phi", phi, (3,), complex_ok=True)
-    f, t = phi[..., 0], phi[..., 1]
-    cf, sf, ct, st = np.cos(f), np.sin(f), np.cos(t), np.sin(t)
-    z, o = np.zeros_like(cf), np.ones_like(cf)
-    return np.stack(
-        [np.stack([z, -sf, cf * ct], -1), np.stack([z, cf, sf * ct], -1), np.stack([o, z, -st], -1)], -2
-    )
+    return _rate_matrix(phi, "x")

@@ -22,9 +22,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from refmodel import recursive as rc
+from refmodel import statics
 from refmodel._arrays import as_batch
+from refmodel.dynamics import friction
 from refmodel.kinematics import check_q
-from refmodel.lagrange import RotorModel, _check_rotor_model
+from refmodel.lagrange import RotorModel, check_rotor_model
 from refmodel.robot import Robot
 
 #: Samples per chunk: large enough that numpy's per-call overhead is amortised, small
@@ -36,7 +38,7 @@ _CACHE: dict[tuple[int, str], tuple[Robot, rc.Chain]] = {}
 
 def chain_of(robot: Robot, rotor_model: RotorModel = "full") -> rc.Chain:
     """The constants of ``robot`` for the recursive algorithms (cached per robot object)."""
-    _check_rotor_model(rotor_model)
+    check_rotor_model(rotor_model)
     key = (id(robot), rotor_model)
     hit = _CACHE.get(key)
     if hit is not None and hit[0] is robot:
@@ -133,18 +135,9 @@ def bias(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "f
     return _rnea(robot, rotor_model, [q, qd])
 
 
-def friction(robot: Robot, qd: ArrayLike) -> NDArray:
-    """F_v qd + F_s sgn(qd), shape (..., n) (as :func:`refmodel.dynamics.friction`)."""
-    qd = check_q(robot, qd, "qd")
-    Fv = np.array([j.viscous_friction for j in robot.joints])
-    Fs = np.array([j.coulomb_friction for j in robot.joints])
-    return Fv * qd + Fs * np.sign(qd)
-
-
 def static_torque(robot: Robot, q: ArrayLike, gamma: ArrayLike) -> NDArray:
-    """tau = J^T(q) gamma_e, shape (..., n) (as :func:`refmodel.statics.static_torque`)."""
-    gamma = as_batch("gamma", gamma, (6,))
-    return np.einsum("...ij,...i->...j", jacobian(robot, q), gamma)
+    """tau = J^T(q) gamma_e with the recursive J, shape (..., n): :func:`refmodel.statics.static_torque`."""
+    return statics.static_torque(robot, q, gamma, jacobian=jacobian)
 
 
 def nonlinear_torque(robot: Robot, q: ArrayLike, qd: ArrayLike, h_e: ArrayLike | None = None,
@@ -185,8 +178,7 @@ def potential_energy(robot: Robot, q: ArrayLike) -> NDArray:
     """U(q) = -sum (m_l g0^T p_l + m_m g0^T p_m), shape (...) (as :func:`refmodel.lagrange.potential_energy`)."""
     q = check_q(robot, q)
     ch = chain_of(robot)
-    r1 = robot.joints[0].rotor  # on the fixed base: constant, not in the augmented bodies
-    U0 = -(r1.mass if r1 is not None else 0.0) * float(np.asarray(robot.joints[0].placement)[:3, 3] @ robot.gravity)
+    U0 = robot.base_rotor_potential  # rotor 1 is on the fixed base, in none of the augmented bodies
 
     def one(qT: NDArray) -> NDArray:
         c = rc.centres_of_mass(ch, rc.frames(ch, qT))  # (n, 3, N)

@@ -24,14 +24,26 @@ from refmodel.kinematics import ChainPoses, chain_poses, check_q
 from refmodel.robot import Robot
 
 
-def jacobian_from_poses(robot: Robot, poses: ChainPoses, point: NDArray | None = None) -> NDArray:
-    """Geometric Jacobian (..., 6, n) of ``point`` (default p_e), given chain poses."""
+def jacobian_from_poses(
+    robot: Robot, poses: ChainPoses, point: NDArray | None = None, body: int | None = None
+) -> NDArray:
+    """Geometric Jacobian (..., 6, n) of ``point`` (..., 3) (default p_e), given chain poses.
+
+    ``body`` (1-based, 0 for the fixed base): the point is carried by that body, so only
+    joints 1..body move it and the columns from ``body`` on are zero: the partial Jacobians
+    J^(l_i) (body i) and J^(m_i) (body i-1) of Siciliano 7.1.1. Default: all n columns.
+    """
     z, p = poses.z, poses.p
     pe = poses.ee[..., :3, 3] if point is None else point
     rev = robot.is_revolute
     JP = np.where(rev[:, None], np.cross(z, pe[..., None, :] - p), z)
     JO = np.where(rev[:, None], z, 0.0)
-    return np.swapaxes(np.concatenate([JP, JO], axis=-1), -1, -2)
+    J = np.swapaxes(np.concatenate([JP, JO], axis=-1), -1, -2)
+    if body is None:
+        return J
+    J = J.copy()
+    J[..., :, body:] = 0.0
+    return J
 
 
 def jacobian(robot: Robot, q: ArrayLike) -> NDArray:

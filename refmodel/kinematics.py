@@ -81,13 +81,21 @@ def fk(robot: Robot, q: ArrayLike) -> NDArray:
     return chain_poses(robot, q).ee
 
 
+def frame0(robot: Robot) -> NDArray:
+    """Link frame 0 in the base frame, constant (4, 4).
+
+    DH robots: DH frame 0, T_0^b (the placement of joint 1, whose axis is z_0; Siciliano
+    2.8.2); MDH and URDF robots: the base frame itself.
+    """
+    return robot.joints[0].placement if robot.convention == "dh" else robot.base
+
+
 def link_frames(robot: Robot, q: ArrayLike) -> NDArray:
-    """Link frames T_i^b(q) for i = 0..n (frame 0 is the base T_0^b), shape (..., n+1, 4, 4).
+    """Link frames T_i^b(q) for i = 0..n (frame 0: :func:`frame0`), shape (..., n+1, 4, 4).
 
     For a DH robot these are the seed's frames: T_i^0 = A_1^0 ... A_i^{i-1}, premultiplied
     by the base transform T_0^b.
     """
     poses = chain_poses(robot, q)
-    frame0 = np.broadcast_to(robot.joints[0].placement if robot.convention == "dh" else robot.base,
-                             poses.ee.shape).astype(poses.ee.dtype)
-    return np.concatenate([frame0[..., None, :, :], poses.link], axis=-3)
+    T_0 = np.broadcast_to(frame0(robot), poses.ee.shape).astype(poses.ee.dtype)
+    return np.concatenate([T_0[..., None, :, :], poses.link], axis=-3)

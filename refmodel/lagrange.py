@@ -32,11 +32,18 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from refmodel.jacobians import jacobian_from_poses
 from refmodel.kinematics import ChainPoses, chain_poses, check_q
 from refmodel.robot import Robot
 
 RotorModel = Literal["full", "armature"]
 ROTOR_MODELS = ("full", "armature")
+
+
+def check_rotor_model(rotor_model: str) -> None:
+    """Raise ``ValueError`` unless ``rotor_model`` is ``"full"`` or ``"armature"``."""
+    if rotor_model not in ROTOR_MODELS:
+        raise ValueError(f"rotor_model: expected 'full' or 'armature', got {rotor_model!r}")
 
 
 @dataclass(frozen=True)
@@ -52,95 +59,122 @@ class LinkJacobians:
     J: NDArray
 
 
-def _point_jacobian(robot: Robot, poses: ChainPoses, point: NDArray, upto: int) -> NDArray:
-    """[J_P; J_O] (..., 6, n) of ``point`` rigidly attached to body ``upto`` (1-based)."""
-    z, p = poses.z, poses.p
-    rev = robot.is_revolute
-    JP = np.where(rev[:, None], np.cross(z, point[..., None, :] - p), z)
-    JO = np.where(rev[:, None], z, 0.0)
-    J = np.swapaxes(np.concatenate([JP, JO], axis=-1), -1, -2).copy()
-    J[..., :, upto:] = 0.0
-    return J
-
-
 def link_jacobians(robot: Robot, q: ArrayLike, poses: ChainPoses | None = None) -> LinkJacobians:
-    """Centres of mass, rotations and partial Jacobians of every link (Siciliano 7.1.1)."""
+    """Centres of mass p_{l_i}, rotations R_i and partial Jacobians J^(l_i) of every link
+    (Siciliano 7.1.1): p_{l_i} is a point of body i, so J^(l_i) has columns 1..i only.
+
+    ``q`` (..., n) in rad or m (ignored when ``poses`` of it are given); lengths in m.
+    """
     if poses is None:
         poses = chain_poses(robot, q)
     com = np.stack([lk.frame[:3, :3] @ lk.inertial.com + lk.frame[:3, 3] for lk in robot.links])
     p_c = np.einsum("...ij,...j->...i", poses.body[..., :3, :3], com) + poses.body[..., :3, 3]
     R = poses.link[..., :3, :3]
-    J = np.stack([_point_jacobian(robot, poses, p_c[..., i, :], i + 1) for i in range(robot.n)], axis=-3)
+    J = np.stack([jacobian_from_poses(robot, poses, p_c[..., i, :], body=i + 1) for i in range(robot.n)], axis=-3)
     return LinkJacobians(p_c=p_c, R=R, J=J)
 
 
-def _rotor_terms(robot: Robot, poses: ChainPoses, rotor_model: RotorModel) -> NDArray:
-    """Rotor contributions to B (spin inertia and rotor mass), shape (..., n, n)."""
-    n = robot.n
-    lead = poses.ee.shape[:-2]
-    B = np.zeros(lead + (n, n), dtype=poses.ee.dtype)
-    for i, joint in enumerate(robot.joints):
-        r = joint.rotor
-        if r is None:
-            continue
-        if rotor_model == "armature":
-            B[..., i, i] += r.gear_ratio**2 * r.inertia
-        else:
-            JO = _point_jacobian(robot, poses, poses.p[..., i, :], i)[..., 3:, :]
-            JO[..., :, i] = r.gear_ratio * poses.z[..., i, :]
-            zJ = np.einsum("...k,...kj->...j", poses.z[..., i, :], JO)  # z_m^T J_O^(m_i)
-            B += r.inertia * zJ[..., :, None] * zJ[..., None, :]
-        if r.mass:
-            JP = _point_jacobian(robot, poses, poses.p[..., i, :], i)[..., :3, :]
-            B += r.mass * np.swapaxes(JP, -1, -2) @ JP
-    return B
+def rotor_jacobian(robot: Robot, poses: ChainPoses, i: int) -> NDArray:
+    """[J_P^(m); J_O^(m)] (..., 6, n) of the rotor of joint ``i`` (0-based) (design.md "Rotors").
+
+    The rotor sits on the body before joint ``i`` at its origin p (``poses.p[..., i, :]``,
+    the textbook p_{i-1} of joint i = ``i`` + 1): J_P^(m) is that point's partial Jacobian
+    (columns of the joints before ``i``), J_O^(m) that body's angular columns plus
+    k_r z in column ``i`` (the rotor turns k_r times as fast as the joint), zero after it.
+    Raises ``ValueError`` if joint ``i`` has no rotor.
+    """
+    rotor = robot.joints[i].rotor
+    if rotor is None:
+        raise ValueError(f"i: joint {robot.joints[i].name} has no rotor")
+    J = jacobian_from_poses(robot, poses, poses.p[..., i, :], body=i)
+    J[..., 3:, i] = rotor.gear_ratio * poses.z[..., i, :]
+    return J
+
+
+def _T(A: NDArray) -> NDArray:
+    """A^T over the last two axes."""
+    return np.swapaxes(A, -1, -2)
 
 
 def inertia_matrix(robot: Robot, q: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
-    """B(q) of the seed's formula over links and rotors, shape (..., n, n)."""
-    _check_rotor_model(rotor_model)
+    """B(q), the sum over links and rotors of Siciliano eq. 7.32 (seed 003, "Inertia matrix"),
+    shape (..., n, n).
+
+    B(q) = sum_i [ m_li J_P^(li)T J_P^(li) + J_O^(li)T R_i I_li^i R_i^T J_O^(li)
+                 + m_mi J_P^(mi)T J_P^(mi) + J_O^(mi)T R_mi I_mi^mi R_mi^T J_O^(mi) ]
+
+    with the rotor tensor R_mi I_mi^mi R_mi^T = I_mi z_{i-1} z_{i-1}^T (its spin inertia;
+    the transversal part is in link i-1's data). ``rotor_model="armature"`` replaces the
+    rotor rotation term by k_ri^2 I_mi in b_ii. ``q`` (..., n) in rad or m (complex
+    accepted: complex step); B in kg m^2 (revolute rows/columns) or kg (prismatic).
+    """
+    check_rotor_model(rotor_model)
     poses = chain_poses(robot, q)
     lj = link_jacobians(robot, q, poses)
-    m = np.array([lk.inertial.mass for lk in robot.links])
-    I_c = np.stack([lk.inertial.inertia for lk in robot.links])  # in link-frame axes
-    I_w = lj.R @ I_c @ np.swapaxes(lj.R, -1, -2)  # R_i I_i R_i^T
-    JP, JO = lj.J[..., :3, :], lj.J[..., 3:, :]
-    B = np.einsum("i,...iaj,...iak->...jk", m, JP, JP) + np.einsum("...iaj,...iab,...ibk->...jk", JO, I_w, JO)
-    B = B + _rotor_terms(robot, poses, rotor_model)
-    return 0.5 * (B + np.swapaxes(B, -1, -2))
+    n = robot.n
+    B = np.zeros(poses.ee.shape[:-2] + (n, n), dtype=poses.ee.dtype)
+    for i, (link, joint) in enumerate(zip(robot.links, robot.joints)):
+        JP_l, JO_l = lj.J[..., i, :3, :], lj.J[..., i, 3:, :]
+        I_l = lj.R[..., i, :, :] @ link.inertial.inertia @ _T(lj.R[..., i, :, :])  # R_i I_li^i R_i^T
+        link_translation = link.inertial.mass * _T(JP_l) @ JP_l
+        link_rotation = _T(JO_l) @ I_l @ JO_l
+        rotor_translation = rotor_rotation = np.zeros((n, n))
+        r = joint.rotor
+        if r is not None:
+            J_m = rotor_jacobian(robot, poses, i)
+            JP_m, JO_m = J_m[..., :3, :], J_m[..., 3:, :]
+            z_m = poses.z[..., i, :]
+            I_m = r.inertia * z_m[..., :, None] * z_m[..., None, :]  # R_mi I_mi^mi R_mi^T
+            rotor_translation = r.mass * _T(JP_m) @ JP_m
+            if rotor_model == "full":
+                rotor_rotation = _T(JO_m) @ I_m @ JO_m
+            else:
+                rotor_rotation = r.gear_ratio**2 * r.inertia * _unit(n, i)
+        B = B + link_translation + link_rotation + rotor_translation + rotor_rotation
+    return 0.5 * (B + _T(B))  # symmetric to the last bit
+
+
+def _unit(n: int, i: int) -> NDArray:
+    """E_ii (n, n): one in entry (i, i), zero elsewhere."""
+    E = np.zeros((n, n))
+    E[i, i] = 1.0
+    return E
 
 
 def kinetic_energy(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
-    """T = 1/2 qd^T B(q) qd, shape (...)."""
+    """T = 1/2 qd^T B(q) qd (seed 003, "Lagrangian"), shape (...), J."""
     qd = check_q(robot, qd, "qd")
     return 0.5 * np.einsum("...i,...ij,...j->...", qd, inertia_matrix(robot, q, rotor_model), qd)
 
 
 def potential_energy(robot: Robot, q: ArrayLike) -> NDArray:
-    """U(q) = -sum (m_l g0^T p_l + m_m g0^T p_m), shape (...); zero at zero height."""
+    """U(q) = -sum_i (m_li g0^T p_li + m_mi g0^T p_mi) (seed 003, "Lagrangian"), shape (...), J.
+
+    Zero at zero height; rotor i sits at p_mi = p_{i-1} (the rotor of joint 1 on the fixed
+    base gives the constant :attr:`refmodel.robot.Robot.base_rotor_potential`).
+    """
     poses = chain_poses(robot, q)
     p_c = link_jacobians(robot, q, poses).p_c
     m = np.array([lk.inertial.mass for lk in robot.links])
     U = -np.einsum("i,...ia,a->...", m, p_c, robot.gravity)
-    for i, joint in enumerate(robot.joints):
-        if joint.rotor is not None and joint.rotor.mass:
-            U = U - joint.rotor.mass * (poses.p[..., i, :] @ robot.gravity)
+    for i, m_m in enumerate(robot.rotor_masses):
+        if m_m:
+            U = U - m_m * (poses.p[..., i, :] @ robot.gravity)
     return U
 
 
 def gravity(robot: Robot, q: ArrayLike) -> NDArray:
-    """g(q) = -sum_i (m_l J_P^(l_i)T + m_m J_P^(m_i)T) g0, shape (..., n)."""
+    """g(q) = -sum_i (m_li J_P^(li)T + m_mi J_P^(mi)T) g0 (seed 003, "Taking various
+    derivatives"), shape (..., n).
+
+    N m (revolute) or N (prismatic).
+    """
     poses = chain_poses(robot, q)
     lj = link_jacobians(robot, q, poses)
     m = np.array([lk.inertial.mass for lk in robot.links])
     g = -np.einsum("i,...iaj,a->...j", m, lj.J[..., :3, :], robot.gravity)
-    for i, joint in enumerate(robot.joints):
-        if joint.rotor is not None and joint.rotor.mass:
-            JP = _point_jacobian(robot, poses, poses.p[..., i, :], i)[..., :3, :]
-            g = g - joint.rotor.mass * np.einsum("...aj,a->...j", JP, robot.gravity)
+    for i, m_m in enumerate(robot.rotor_masses):
+        if m_m:
+            JP = rotor_jacobian(robot, poses, i)[..., :3, :]
+            g = g - m_m * np.einsum("...aj,a->...j", JP, robot.gravity)
     return g
-
-
-def _check_rotor_model(rotor_model: str) -> None:
-    if rotor_model not in ROTOR_MODELS:
-        raise ValueError(f"rotor_model: expected 'full' or 'armature', got {rotor_model!r}")

@@ -23,7 +23,7 @@ frame i-1) and r_{i-1,j_i} is the origin of P_i: the joint axis passes through i
 through O_{i-1}. The last term makes the recursion exact for any chain; for standard DH,
 P_i = I (joint i's frame *is* DH frame i-1), z_{i-1} = (0, 0, 1), r_{i-1,j_i} = 0 and the
 recursion is the seed's letter for letter. Frame 0 is DH frame 0 (T_0^b) for DH robots
-and the base frame otherwise, as in :func:`refmodel.kinematics.link_frames`.
+and the base frame otherwise (:func:`refmodel.kinematics.frame0`).
 
 Rotors (design.md, "Rotors"): rotor i sits on link i-1 at the origin of P_i, spins about
 z_{i-1} with angular velocity ^{i-1}w_{i-1} + k_ri qd_i z_{i-1} and carries mass m_mi:
@@ -52,7 +52,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from refmodel._arrays import as_batch
-from refmodel.lagrange import ROTOR_MODELS, RotorModel
+from refmodel.kinematics import frame0
+from refmodel.lagrange import RotorModel, check_rotor_model
 from refmodel.robot import Robot
 from refmodel.transforms import inverse, joint_motion
 
@@ -90,11 +91,6 @@ class KineticEnergies:
     def total(self) -> NDArray:
         """T = sum_i (T_li + T_mi), shape (...)."""
         return self.links.sum(axis=-1) + self.rotors.sum(axis=-1)
-
-
-def frame0(robot: Robot) -> NDArray:
-    """Link frame 0 in the base: T_0^b for DH robots, the base frame otherwise (4, 4)."""
-    return robot.joints[0].placement if robot.convention == "dh" else robot.base
 
 
 def joint_frames_local(robot: Robot) -> list[NDArray]:
@@ -145,8 +141,7 @@ def kinetic_energies(
     robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: RotorModel = "full"
 ) -> KineticEnergies:
     """T_i = 1/2 m_i |^i v_ci|^2 + 1/2 ^i w_i^T I_ci ^i w_i per link, and T_mi per rotor."""
-    if rotor_model not in ROTOR_MODELS:
-        raise ValueError(f"rotor_model: expected 'full' or 'armature', got {rotor_model!r}")
+    check_rotor_model(rotor_model)
     lv = link_velocities(robot, q, qd)
     qd = np.broadcast_to(as_batch("qd", qd, (robot.n,), complex_ok=True), lv.w.shape[:-1])
     m = np.array([lk.inertial.mass for lk in robot.links])

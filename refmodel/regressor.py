@@ -55,15 +55,17 @@ All quantities in SI units (kg, kg m, kg m^2, N m or N).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from refmodel._arrays import as_batch
 from refmodel.inertia import steiner
 from refmodel.jacobians import jacobian_from_poses
-from refmodel.kinematics import chain_poses
-from refmodel.lagrange import ROTOR_MODELS, RotorModel
-from refmodel.robot import Robot
+from refmodel.kinematics import ChainPoses, chain_poses
+from refmodel.lagrange import RotorModel, check_rotor_model
+from refmodel.robot import Robot, Rotor
 
 #: Number of parameters per augmented link.
 N_LINK_PARAMETERS = 11
@@ -102,9 +104,7 @@ def parameters(robot: Robot, include_friction: bool = False) -> NDArray:
         pi[i, 10] = joint.rotor.inertia if joint.rotor is not None else 0.0
     out = pi.reshape(-1)
     if include_friction:
-        Fv = [j.viscous_friction for j in robot.joints]
-        Fs = [j.coulomb_friction for j in robot.joints]
-        out = np.concatenate([out, Fv, Fs])
+        out = np.concatenate([out, robot.F_v, robot.F_s])
     return out
 
 
@@ -136,6 +136,83 @@ def _body_regressor(w: NDArray, wd: NDArray, a: NDArray) -> NDArray:
     return A
 
 
+Accelerations = tuple[NDArray, NDArray, NDArray, NDArray, NDArray]
+
+
+def _forward_recursion(robot: Robot, poses: ChainPoses, qd: NDArray, qdd: NDArray) -> Iterator[Accelerations]:
+    """Newton-Euler forward recursion in base axes, the base accelerating by -g0 (gravity).
+
+    Yields, for body j = 1..n: (w_p, wd_p) angular velocity and acceleration of body j-1,
+    (w, wd) those of body j, and a, the acceleration of the origin o_j of link frame j
+    minus g0; each (..., 3), rad/s, rad/s^2, m/s^2.
+    """
+    lead = qd.shape[:-1]
+    z, p = poses.z, poses.p
+    o = poses.link[..., :3, 3]
+    rev = robot.is_revolute
+    w = np.zeros(lead + (3,))
+    wd = np.zeros(lead + (3,))
+    o_prev = np.zeros(lead + (3,))
+    a_prev = np.broadcast_to(-robot.gravity, lead + (3,))
+    for j in range(robot.n):
+        zj, pj = z[..., j, :], p[..., j, :]
+        qdj, qddj = qd[..., j, None], qdd[..., j, None]
+        r = pj - o_prev
+        a_p = a_prev + np.cross(wd, r) + np.cross(w, np.cross(w, r))  # p_{j-1} as a point of body j-1
+        w_p, wd_p = w, wd
+        if rev[j]:
+            wd = wd + qddj * zj + qdj * np.cross(w, zj)
+            w = w + qdj * zj
+        else:
+            a_p = a_p + qddj * zj + 2.0 * qdj * np.cross(w, zj)
+        rr = o[..., j, :] - pj
+        a = a_p + np.cross(wd, rr) + np.cross(w, np.cross(w, rr))
+        yield w_p, wd_p, w, wd, a
+        o_prev, a_prev = o[..., j, :], a
+
+
+def _rotor_column(
+    robot: Robot, poses: ChainPoses, j: int, rotor: Rotor, rotor_model: RotorModel, w: NDArray, wd: NDArray,
+    qd: NDArray, qdd: NDArray,
+) -> NDArray:
+    """The I_m column (..., n) of ``rotor``, the motor of joint j (0-based), which spins on
+    body j-1 (angular velocity w, acceleration wd).
+
+    "armature": k_r^2 qdd_j e_j; "full": tau = J_O^(m)T d/dt L_m / I_m with
+    d/dt L_m / I_m = (z^T wd + k_r qdd_j) z + (z^T w + k_r qd_j) (w x z) (module docstring).
+    """
+    k = rotor.gear_ratio
+    col = np.zeros(qd.shape[:-1] + (robot.n,))
+    if rotor_model == "armature":
+        col[..., j] = k**2 * qdd[..., j]
+        return col
+    z = poses.z
+    zj = z[..., j, :]
+    s = np.einsum("...a,...a->...", zj, w) + k * qd[..., j]
+    sd = np.einsum("...a,...a->...", zj, wd) + k * qdd[..., j]
+    Ld = sd[..., None] * zj + s[..., None] * np.cross(w, zj)  # d/dt L_m / I_m
+    col[..., :j] = np.where(robot.is_revolute[:j], np.einsum("...ka,...a->...k", z[..., :j, :], Ld), 0.0)
+    col[..., j] = k * np.einsum("...a,...a->...", zj, Ld)
+    return col
+
+
+def _link_block(robot: Robot, poses: ChainPoses, j: int, w: NDArray, wd: NDArray, a: NDArray) -> NDArray:
+    """The 10 columns (..., n, 10) of [m, m l_C, Ihat] of body j (0-based).
+
+    Body j's wrench [f; mu] about o_j = A pi_j (:func:`_body_regressor`, link-frame axes,
+    rotated to base axes); joint k balances it through the Jacobian column of o_j:
+    tau_k = J_k(o_j)^T [f; mu] for k <= j, zero after (the upper block-triangular Y).
+    """
+    R = poses.link[..., j, :3, :3]
+    Rt = np.swapaxes(R, -1, -2)
+    A = _body_regressor(*(np.einsum("...ab,...b->...a", Rt, v) for v in (w, wd, a)))  # link-frame axes
+    A = np.concatenate([R @ A[..., :3, :], R @ A[..., 3:, :]], axis=-2)
+    J = jacobian_from_poses(robot, poses, point=poses.link[..., j, :3, 3])  # (..., 6, n)
+    block = np.einsum("...ak,...ac->...kc", J, A)
+    block[..., j + 1 :, :] = 0.0
+    return block
+
+
 def regressor(
     robot: Robot,
     q: ArrayLike,
@@ -148,10 +225,9 @@ def regressor(
 
     tau = B qdd + C qd + g (+ F_v qd + F_s sgn(qd) with ``include_friction``, shape
     (..., n, 13 n)), no contact term; rad, m, s in, N m / N per unit parameter out.
-    Leading axes of q, qd, qdd broadcast.
+    Leading axes of q, qd, qdd broadcast. Built body by body (module docstring).
     """
-    if rotor_model not in ROTOR_MODELS:
-        raise ValueError(f"rotor_model: expected 'full' or 'armature', got {rotor_model!r}")
+    check_rotor_model(rotor_model)
     n = robot.n
     q = as_batch("q", q, (n,))
     qd = as_batch("qd", qd, (n,))
@@ -159,54 +235,13 @@ def regressor(
     lead = np.broadcast_shapes(q.shape[:-1], qd.shape[:-1], qdd.shape[:-1])
     q, qd, qdd = (np.broadcast_to(x, lead + (n,)) for x in (q, qd, qdd))
     poses = chain_poses(robot, q)
-    z, p = poses.z, poses.p
-    R, o = poses.link[..., :3, :3], poses.link[..., :3, 3]
-    rev = robot.is_revolute
     K = N_LINK_PARAMETERS
     Y = np.zeros(lead + (n, K * n + (2 * n if include_friction else 0)))
-
-    # forward recursion in base axes; the base accelerates by -g0 (gravity)
-    w = np.zeros(lead + (3,))
-    wd = np.zeros(lead + (3,))
-    o_prev = np.zeros(lead + (3,))
-    a_prev = np.broadcast_to(-robot.gravity, lead + (3,))
-    for j in range(n):
-        zj, pj = z[..., j, :], p[..., j, :]
-        qdj, qddj = qd[..., j, None], qdd[..., j, None]
-        r = pj - o_prev
-        a_p = a_prev + np.cross(wd, r) + np.cross(w, np.cross(w, r))  # p_{j-1} as a point of body j-1
-
+    for j, (w_p, wd_p, w, wd, a) in enumerate(_forward_recursion(robot, poses, qd, qdd)):
         rotor = robot.joints[j].rotor
-        if rotor is not None:  # rotor j spins on body j-1 (velocities w, wd of body j-1)
-            k = rotor.gear_ratio
-            col = np.zeros(lead + (n,))
-            if rotor_model == "armature":
-                col[..., j] = k**2 * qdd[..., j]
-            else:
-                s = np.einsum("...a,...a->...", zj, w) + k * qd[..., j]
-                sd = np.einsum("...a,...a->...", zj, wd) + k * qdd[..., j]
-                Ld = sd[..., None] * zj + s[..., None] * np.cross(w, zj)  # d/dt L_m / I_m
-                col[..., :j] = np.where(rev[:j], np.einsum("...ka,...a->...k", z[..., :j, :], Ld), 0.0)
-                col[..., j] = k * np.einsum("...a,...a->...", zj, Ld)
-            Y[..., :, K * j + 10] = col
-
-        if rev[j]:
-            wd = wd + qddj * zj + qdj * np.cross(w, zj)
-            w = w + qdj * zj
-        else:
-            a_p = a_p + qddj * zj + 2.0 * qdj * np.cross(w, zj)
-        rr = o[..., j, :] - pj
-        a = a_p + np.cross(wd, rr) + np.cross(w, np.cross(w, rr))
-
-        Rt = np.swapaxes(R[..., j, :, :], -1, -2)
-        A = _body_regressor(*(np.einsum("...ab,...b->...a", Rt, v) for v in (w, wd, a)))  # link-frame axes
-        A = np.concatenate([R[..., j, :, :] @ A[..., :3, :], R[..., j, :, :] @ A[..., 3:, :]], axis=-2)
-        J = jacobian_from_poses(robot, poses, point=o[..., j, :])  # (..., 6, n)
-        block = np.einsum("...ak,...ac->...kc", J, A)
-        block[..., j + 1 :, :] = 0.0
-        Y[..., :, K * j : K * j + 10] = block
-        o_prev, a_prev = o[..., j, :], a
-
+        if rotor is not None:
+            Y[..., :, K * j + 10] = _rotor_column(robot, poses, j, rotor, rotor_model, w_p, wd_p, qd, qdd)
+        Y[..., :, K * j : K * j + 10] = _link_block(robot, poses, j, w, wd, a)
     if include_friction:
         idx = np.arange(n)
         Y[..., idx, K * n + idx] = qd

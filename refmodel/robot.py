@@ -59,6 +59,7 @@ class Inertial:
 
     @staticmethod
     def zero() -> Inertial:
+        """No mass, centre of mass at the frame origin, zero tensor."""
         return Inertial(0.0, np.zeros(3), np.zeros((3, 3)))
 
 
@@ -128,6 +129,7 @@ class Robot:
 
     @property
     def kinds(self) -> tuple[JointKind, ...]:
+        """Joint kinds, "revolute" or "prismatic", joint 1 first (n,)."""
         return tuple(j.kind for j in self.joints)
 
     @property
@@ -158,9 +160,10 @@ class Robot:
     def friction(self, qd: np.ndarray) -> np.ndarray:
         """Joint friction torques F_v qd + F_s sgn(qd) (Siciliano 7.2, eq. 7.82), shape (..., n).
 
-        ``qd`` (..., n) is not validated here: callers check its shape at their entry point.
+        ``qd`` (..., n) in rad/s or m/s (real, or complex for a complex step) is not
+        validated here: callers check its shape at their entry point. N m or N out.
         """
-        qd = np.asarray(qd, dtype=float)
+        qd = np.asarray(qd)
         return self.F_v * qd + self.F_s * np.sign(qd)
 
     @property
@@ -206,6 +209,26 @@ class LinkSpec:
     rotor: Rotor | None = None
 
 
+def _dh_chain(
+    convention: Literal["dh", "mdh"], Bs: list[np.ndarray], T_base: np.ndarray, T_tool: np.ndarray
+) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray]:
+    """Joint placements, link frames and end-effector of a DH or MDH table (module docstring).
+
+    Standard DH: placement_1 = T_0^b, placement_i = B_{i-1}, link frame i = B_i on body i,
+    ee = B_n T_e^n. MDH: placement_1 = T_0^b B_1, placement_i = B_i, link frames = bodies,
+    ee = T_e^n. ``Bs`` are the constant (4, 4) parts of the rows (:func:`link_transform`).
+    """
+    if convention == "dh":
+        placements = [T_base] + Bs[:-1]
+        frames = list(Bs)
+        ee = Bs[-1] @ T_tool
+    else:
+        placements = [T_base @ Bs[0]] + Bs[1:]
+        frames = [np.eye(4) for _ in Bs]
+        ee = np.eye(4) @ T_tool
+    return placements, frames, ee
+
+
 def robot_from_dh(
     name: str,
     rows: list[DHRow] | tuple[DHRow, ...],
@@ -226,30 +249,22 @@ def robot_from_dh(
         raise ValueError("rows and specs must have the same length")
     T_base = xyz_rpy(*base) if base else np.eye(4)
     T_tool = xyz_rpy(*tool) if tool else np.eye(4)
-    Bs = [link_transform(convention, r) for r in rows]
-    joints, links = [], []
-    for i, (row, spec) in enumerate(zip(rows, specs)):
-        if convention == "dh":
-            placement = T_base if i == 0 else Bs[i - 1]
-            frame = Bs[i]
-        else:
-            placement = (T_base @ Bs[i]) if i == 0 else Bs[i]
-            frame = np.eye(4)
-        joints.append(
-            Joint(
-                name=f"joint{i + 1}",
-                kind=row.joint,
-                placement=placement,
-                limits=spec.limits,
-                viscous_friction=spec.viscous_friction,
-                coulomb_friction=spec.coulomb_friction,
-                rotor=spec.rotor,
-            )
-        )
-        links.append(Link(name=spec.name, frame=frame, inertial=spec.inertial))
     if not rows:
         raise ValueError("a robot needs at least one joint")
-    ee = (Bs[-1] if convention == "dh" else np.eye(4)) @ T_tool
+    placements, frames, ee = _dh_chain(convention, [link_transform(convention, r) for r in rows], T_base, T_tool)
+    joints = [
+        Joint(
+            name=f"joint{i + 1}",
+            kind=row.joint,
+            placement=placement,
+            limits=spec.limits,
+            viscous_friction=spec.viscous_friction,
+            coulomb_friction=spec.coulomb_friction,
+            rotor=spec.rotor,
+        )
+        for i, (row, spec, placement) in enumerate(zip(rows, specs, placements))
+    ]
+    links = [Link(name=spec.name, frame=frame, inertial=spec.inertial) for spec, frame in zip(specs, frames)]
     return Robot(
         name=name,
         joints=tuple(joints),

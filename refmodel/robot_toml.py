@@ -33,7 +33,6 @@ triangle inequality``.
 from __future__ import annotations
 
 import json
-import math
 import tomllib
 from pathlib import Path
 from typing import Any, cast
@@ -42,6 +41,7 @@ import numpy as np
 
 from refmodel.errors import RobotFileError
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
+from refmodel.toml_fields import FieldReader
 from refmodel.validation import check_inertial
 
 TOP_KEYS = {"name", "source", "convention", "gravity", "kinematics_only", "base", "tool", "links"}
@@ -55,79 +55,17 @@ POSE_KEYS = {"xyz", "rpy"}
 JOINT_KINDS = ("revolute", "prismatic")
 
 
-class _Reader:
-    """Typed access to TOML values that reports the file and the dotted field on error."""
-
-    def __init__(self, file: str) -> None:
-        self.file = file
-
-    def fail(self, field: str, problem: str) -> RobotFileError:
-        return RobotFileError(self.file, field, problem)
-
-    def keys(self, table: Any, field: str, allowed: set[str]) -> dict[str, Any]:
-        if not isinstance(table, dict):
-            raise self.fail(field, f"expected a table, got {type(table).__name__}")
-        unknown = sorted(set(table) - allowed)
-        if unknown:
-            raise self.fail(f"{field}.{unknown[0]}" if field else unknown[0],
-                            f"unknown key (allowed: {', '.join(sorted(allowed))})")
-        return table
-
-    def number(self, table: dict[str, Any], key: str, field: str, default: float | None = None) -> float:
-        where = f"{field}.{key}" if field else key
-        if key not in table:
-            if default is None:
-                raise self.fail(where, "missing required number")
-            return default
-        return self.scalar(where, table[key])
-
-    def scalar(self, where: str, v: Any) -> float:
-        """A finite float from a TOML integer or float (bool is not a number here)."""
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise self.fail(where, f"expected a number, got {type(v).__name__} {v!r}")
-        try:
-            x = float(v)
-        except OverflowError:
-            raise self.fail(where, "integer too large for a float") from None
-        if not math.isfinite(x):
-            raise self.fail(where, f"non-finite value {x}")
-        return x
-
-    def vector(self, table: dict[str, Any], key: str, field: str, length: int,
-               default: tuple[float, ...] | None = None) -> tuple[float, ...]:
-        where = f"{field}.{key}" if field else key
-        if key not in table:
-            if default is None:
-                raise self.fail(where, f"missing required list of {length} numbers")
-            return default
-        v = table[key]
-        if not isinstance(v, list) or len(v) != length:
-            got = f"list of length {len(v)}" if isinstance(v, list) else type(v).__name__
-            raise self.fail(where, f"expected a list of {length} numbers, got {got}")
-        return tuple(self.scalar(f"{where}[{i}]", x) for i, x in enumerate(v))
-
-    def string(self, table: dict[str, Any], key: str, field: str, default: str | None = None) -> str:
-        where = f"{field}.{key}" if field else key
-        if key not in table:
-            if default is None:
-                raise self.fail(where, "missing required string")
-            return default
-        v = table[key]
-        if not isinstance(v, str):
-            raise self.fail(where, f"expected a string, got {type(v).__name__} {v!r}")
-        return v
-
-
-def _pose(r: _Reader, data: dict[str, Any], key: str) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+def _pose(r: FieldReader[RobotFileError], data: dict[str, Any],
+          key: str) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
     if key not in data:
         return None
-    t = r.keys(data[key], key, POSE_KEYS)
+    t = r.table(data[key], key, POSE_KEYS)
     return (r.vector(t, "xyz", key, 3, (0.0, 0.0, 0.0)), r.vector(t, "rpy", key, 3, (0.0, 0.0, 0.0)))
 
 
-def _link(r: _Reader, raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, LinkSpec]:
+def _link(r: FieldReader[RobotFileError], raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, LinkSpec]:
     f = f"links[{i}]"
-    t = r.keys(raw, f, LINK_KEYS)
+    t = r.table(raw, f, LINK_KEYS)
     kind = r.string(t, "joint", f)
     if kind not in JOINT_KINDS:
         raise r.fail(f"{f}.joint", f"unknown joint type {kind!r} (expected 'revolute' or 'prismatic')")
@@ -137,7 +75,7 @@ def _link(r: _Reader, raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, L
     mass = r.number(t, "mass", f, zero)
     com = r.vector(t, "com", f, 3, (0.0, 0.0, 0.0) if kinematics_only else None)
     if "inertia" in t:
-        it = r.keys(t["inertia"], f"{f}.inertia", set(INERTIA_KEYS))
+        it = r.table(t["inertia"], f"{f}.inertia", set(INERTIA_KEYS))
         xx, yy, zz, xy, xz, yz = (r.number(it, k, f"{f}.inertia") for k in INERTIA_KEYS)
         inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
     elif kinematics_only:
@@ -159,7 +97,7 @@ def _link(r: _Reader, raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, L
             raise r.fail(f"{f}.{key}", f"friction coefficient must be >= 0, got {v}")
     rotor = None
     if "rotor" in t:
-        rt = r.keys(t["rotor"], f"{f}.rotor", ROTOR_KEYS)
+        rt = r.table(t["rotor"], f"{f}.rotor", ROTOR_KEYS)
         rotor = Rotor(r.number(rt, "inertia", f"{f}.rotor"), r.number(rt, "gear_ratio", f"{f}.rotor"),
                       r.number(rt, "mass", f"{f}.rotor", 0.0))
         for key, v in (("inertia", rotor.inertia), ("mass", rotor.mass)):
@@ -171,8 +109,8 @@ def _link(r: _Reader, raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, L
 
 def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: bool = False) -> Robot:
     """Build a :class:`Robot` from parsed TOML data, validating every field."""
-    r = _Reader(file)
-    r.keys(data, "", TOP_KEYS)
+    r = FieldReader(file, RobotFileError)
+    r.table(data, "", TOP_KEYS)
     name = r.string(data, "name", "")
     convention = r.string(data, "convention", "", "dh")
     if convention not in ("dh", "mdh"):

@@ -16,21 +16,32 @@ that balance it at static equilibrium. Wrenches in N(J^T) need no balancing torq
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from refmodel import jacobians
 from refmodel._arrays import as_batch
-from refmodel.jacobians import jacobian
 from refmodel.kinematics import check_q
 from refmodel.redundancy import Rows, rank, task_jacobian
 from refmodel.robot import Robot
 
 
-def static_torque(robot: Robot, q: ArrayLike, gamma: ArrayLike) -> NDArray:
+def static_torque(
+    robot: Robot,
+    q: ArrayLike,
+    gamma: ArrayLike,
+    *,
+    jacobian: Callable[[Robot, ArrayLike], NDArray] = jacobians.jacobian,
+) -> NDArray:
     """Joint torques tau = J^T(q) gamma_e balancing the end-effector wrench (Siciliano 3.8).
 
-    ``q`` (..., n), ``gamma`` (..., 6) = [f_e; mu_e] in base axes, moment about p_e;
-    returns tau (..., n). Gravity is not included (see the dynamics for g(q)).
+    ``q`` (..., n), ``gamma`` (..., 6) = [f_e; mu_e] in base axes, moment about p_e (N, N m);
+    returns tau (..., n) in N m / N. Gravity is not included (see the dynamics for g(q)).
+    This is also the contact term J^T h_e of the equations of motion (:mod:`refmodel.dynamics`).
+    ``jacobian(robot, q)`` gives J(q): the literal :func:`refmodel.jacobians.jacobian` by
+    default, the recursive :func:`refmodel.fast.jacobian` for the fast reference.
     """
     q = check_q(robot, q)
     gamma = as_batch("gamma", gamma, (6,))

@@ -30,17 +30,19 @@ De Luca's a_1..a_5 (linear parametrisation, seed 003 "Dynamic parameters").
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 import sympy as sp
+from numpy.typing import NDArray
 
-from refmodel.moving_frames import frame0, joint_frames_local
+from refmodel.kinematics import frame0
+from refmodel.lagrange import RotorModel, check_rotor_model
+from refmodel.moving_frames import joint_frames_local
 from refmodel.robot import JointKind, Robot
 
-RotorModel = Literal["full", "armature"]
 Convention = Literal["dh", "mdh"]
 
 
@@ -109,6 +111,7 @@ class SymbolicRobot:
 
     @property
     def n(self) -> int:
+        """Number of joints."""
         return len(self.joints)
 
 
@@ -172,7 +175,8 @@ def symbolic_robot(
 def from_robot(robot: Robot) -> SymbolicRobot:
     """The numeric :class:`refmodel.robot.Robot` on symbols q, qd (constants as Floats).
 
-    Frame 0 and the P_i are those of :func:`refmodel.moving_frames.joint_frames_local`.
+    Frame 0 is :func:`refmodel.kinematics.frame0`, the P_i those of
+    :func:`refmodel.moving_frames.joint_frames_local`.
     Meant for checking the symbolic path against the numeric one; use ``simplify=False``
     in :func:`dynamic_model` (trigsimp is pointless on floats).
     """
@@ -266,8 +270,7 @@ def kinetic_energies(
     """(T_links, T_rotors): T_i = 1/2 m_i v_ci^T v_ci + 1/2 w_i^T I_ci w_i, and rotor i's
     1/2 I_m (z^T w_{i-1} + k_r qd_i)^2 + 1/2 m_m |v_joint|^2 ("full") or with the spin
     k_r qd_i only ("armature"); zero where there is no rotor."""
-    if rotor_model not in ("full", "armature"):
-        raise ValueError(f"rotor_model: expected 'full' or 'armature', got {rotor_model!r}")
+    check_rotor_model(rotor_model)
     lv = velocities or link_velocities(robot, simplify=simplify)
     half = sp.Rational(1, 2)
     T_l, T_m = [], []
@@ -321,10 +324,12 @@ class SymbolicModel:
 
     @property
     def q(self) -> sp.Matrix:
+        """Joint variables (n, 1)."""
         return self.robot.q
 
     @property
     def qd(self) -> sp.Matrix:
+        """Joint velocities (n, 1)."""
         return self.robot.qd
 
 
@@ -492,7 +497,9 @@ def deluca_2r() -> DeLuca2R:
 # --------------------------------------------------------------------------- numeric evaluation
 
 
-def lambdify_model(model: SymbolicModel, subs: Mapping[sp.Symbol, float] | None = None):
+def lambdify_model(
+    model: SymbolicModel, subs: Mapping[sp.Symbol, float] | None = None
+) -> dict[str, Callable[..., NDArray | float]]:
     """Numeric functions of one configuration (q, qd of shape (n,)): "B", "C", "c", "g", "T",
     "U" (numpy arrays / floats), after substituting ``subs`` for the parameters. Every
     parameter left symbolic must be given in ``subs``."""

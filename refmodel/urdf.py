@@ -404,15 +404,36 @@ def load_urdf(path: str | Path, *, ee_link: str | None = None, allow_massless: b
     raw_links = [p.link(el, i) for i, el in enumerate(_children(root_el, "link"))]
     raw_joints = [p.joint(el, i) for i, el in enumerate(_children(root_el, "joint"))]
     tree = _build_tree(p, raw_links, raw_joints)
-    notes: list[str] = []
+    ee, notes = _end_effector(p, tree, ee_link)
+    chain = _moving_chain(p, tree, ee, hint=notes[-1] if ee_link is None and notes else None)
+    groups = _rigid_groups(tree)
+    joints, links, F_last = _bodies(file, tree, chain, groups, allow_massless, notes)
+    notes += _tree_notes(tree, groups, {j.name for j in chain})
+    notes.append(f"end-effector link: '{ee}'")
+    return Robot(
+        name=name,
+        joints=tuple(joints),
+        links=tuple(links),
+        gravity=np.array([0.0, 0.0, -9.81]),
+        ee=F_last @ groups.T_AL[ee],
+        source=file,
+        convention="urdf",
+        notes=tuple(notes),
+    )
 
+
+def _end_effector(p: _Parser, tree: _Tree, ee_link: str | None) -> tuple[str, list[str]]:
+    """The end-effector link (``ee_link``, or the module docstring's rule) and notes on it."""
     if ee_link is None:
-        ee, ee_notes = _default_ee(tree)
-        notes += ee_notes
-    else:
-        if ee_link not in tree.links:
-            raise p.error("ee_link", f"no link named '{ee_link}' in the file")
-        ee = ee_link
+        return _default_ee(tree)
+    if ee_link not in tree.links:
+        raise p.error("ee_link", f"no link named '{ee_link}' in the file")
+    return ee_link, []
+
+
+def _moving_chain(p: _Parser, tree: _Tree, ee: str, hint: str | None) -> list[_UJoint]:
+    """The moving joints on the path root -> ``ee``, root first; none, or a mimic joint
+    among them, is an error (``hint``: why the default end-effector was chosen)."""
     path_joints: list[_UJoint] = []
     link = ee
     while link != tree.root:
@@ -421,45 +442,55 @@ def load_urdf(path: str | Path, *, ee_link: str | None = None, allow_massless: b
     path_joints.reverse()
     chain = [j for j in path_joints if j.moving]
     if not chain:
-        hint = f"; {notes[-1]}" if ee_link is None and notes else ""
+        why = f"; {hint}" if hint else ""
         raise p.error("robot", f"no moving joint between the root link '{tree.root}' and the "
-                               f"end-effector link '{ee}'{hint}")
+                               f"end-effector link '{ee}'{why}")
     for j in chain:
         if j.mimic is not None:
             raise p.error(f"joint[{j.name}].mimic",
                           f"mimic joints are not supported on the chain (follows '{j.mimic}')")
-    on_chain = {j.name for j in chain}
+    return chain
 
-    # Rigid groups: anchor(L) = the moving joint whose child group holds link L (None: world),
-    # T_AL = pose of L in the anchor's child link frame (the world frame for None).
+
+@dataclass(frozen=True)
+class _Groups:
+    """Rigid groups of links: ``anchor[L]`` is the moving joint whose child group holds link
+    L (None: the world), ``T_AL[L]`` the pose of L in that joint's child link frame (in
+    the world frame for None)."""
+
+    anchor: dict[str, str | None]
+    T_AL: dict[str, np.ndarray]
+
+
+def _rigid_groups(tree: _Tree) -> _Groups:
+    """Links joined by fixed joints, grouped under the moving joint above them."""
     anchor: dict[str, str | None] = {tree.root: None}
     T_AL: dict[str, np.ndarray] = {tree.root: np.eye(4)}
     for lname in tree.order[1:]:
         j = tree.parent_joint[lname]
         anchor[lname] = j.name if j.moving else anchor[j.parent]
         T_AL[lname] = np.eye(4) if j.moving else T_AL[j.parent] @ j.origin
+    return _Groups(anchor, T_AL)
 
+
+def _bodies(
+    file: str, tree: _Tree, chain: list[_UJoint], groups: _Groups, allow_massless: bool, notes: list[str]
+) -> tuple[list[Joint], list[Link], np.ndarray]:
+    """Joints and bodies of the chain (module docstring): placement_j = R_a(j-1)^T F O_j
+    R_a(j), link frame R_a(j)^T, the body's inertial the merged group of joint j (checked).
+
+    Appends the merge and axis notes to ``notes``; also returns R_a(n)^T, the link frame
+    in the last body.
+    """
     joints, links = [], []
     F_prev = np.eye(4)  # link frame in the previous body, R_a(j-1)^T
     for j in chain:
         assert j.axis is not None  # chain joints are moving joints, whose axis the parser always sets
         R_a = rot4(axis_rotation(j.axis))
-        placement = F_prev @ T_AL[j.parent] @ j.origin @ R_a
+        placement = F_prev @ groups.T_AL[j.parent] @ j.origin @ R_a
         F = rot4(axis_rotation(j.axis).T)
-        members = [tree.links[lk] for lk in tree.order if anchor[lk] == j.name]
-        for lk in members:
-            _check_member(file, lk)
-        body = combine((lk.inertial, T_AL[lk.name]) for lk in members)
-        where = f"link[{j.child}].inertial"
-        try:
-            check_inertial(file, where, body, allow_massless=allow_massless)
-        except PhysicallyInvalidRobot as e:
-            extra = [lk.name for lk in members[1:]]
-            if not extra:
-                raise
-            raise PhysicallyInvalidRobot(
-                e.file, e.field, f"{e.problem} (body of joint '{j.name}' merged with links {extra})"
-            ) from None
+        members = [tree.links[lk] for lk in tree.order if groups.anchor[lk] == j.name]
+        body = _merged_body(file, j, members, groups, allow_massless)
         if len(members) > 1:
             notes.append(f"merged by fixed joints into the body of joint '{j.name}': links "
                          f"{', '.join(lk.name for lk in members[1:])}")
@@ -476,12 +507,36 @@ def load_urdf(path: str | Path, *, ee_link: str | None = None, allow_massless: b
         links.append(Link(name=j.child, frame=F, inertial=body,
                           has_inertial=any(lk.has_inertial for lk in members)))
         F_prev = F
-    ee_pose = F_prev @ T_AL[ee]
+    return joints, links, F_prev
 
+
+def _merged_body(file: str, j: _UJoint, members: list[_ULink], groups: _Groups, allow_massless: bool) -> Inertial:
+    """Inertial of the body of joint ``j``: its child link and the links fixed to it,
+    combined in the child link frame (Steiner), each member and the result checked."""
+    for lk in members:
+        _check_member(file, lk)
+    body = combine((lk.inertial, groups.T_AL[lk.name]) for lk in members)
+    where = f"link[{j.child}].inertial"
+    try:
+        check_inertial(file, where, body, allow_massless=allow_massless)
+    except PhysicallyInvalidRobot as e:
+        extra = [lk.name for lk in members[1:]]
+        if not extra:
+            raise
+        raise PhysicallyInvalidRobot(
+            e.file, e.field, f"{e.problem} (body of joint '{j.name}' merged with links {extra})"
+        ) from None
+    return body
+
+
+def _tree_notes(tree: _Tree, groups: _Groups, on_chain: set[str]) -> list[str]:
+    """Notes on what the chain leaves out: links fixed to the world, dropped branches
+    (moving joints off the chain, topmost), links without ``<inertial>``."""
+    anchor = groups.anchor
     world = [tree.links[lk] for lk in tree.order if anchor[lk] is None]
-    notes.append(f"ignored (fixed to the world): links {', '.join(lk.name for lk in world)} "
-                 f"({_mass_note(world)})")
-    for j in tree.joints.values():  # dropped branches: moving joints off the chain, topmost
+    notes = [f"ignored (fixed to the world): links {', '.join(lk.name for lk in world)} "
+             f"({_mass_note(world)})"]
+    for j in tree.joints.values():
         if j.moving and j.name not in on_chain and anchor[j.parent] in on_chain | {None}:
             sub = [lk for lk in tree.order if _below(tree, lk, j.child)]
             moving = [tree.parent_joint[lk].name for lk in sub if tree.parent_joint[lk].moving]
@@ -490,18 +545,7 @@ def load_urdf(path: str | Path, *, ee_link: str | None = None, allow_massless: b
     missing = [lk.name for lk in tree.links.values() if not lk.has_inertial]
     if missing:
         notes.append(f"links without <inertial> (mass 0): {', '.join(missing)}")
-    notes.append(f"end-effector link: '{ee}'")
-
-    return Robot(
-        name=name,
-        joints=tuple(joints),
-        links=tuple(links),
-        gravity=np.array([0.0, 0.0, -9.81]),
-        ee=ee_pose,
-        source=file,
-        convention="urdf",
-        notes=tuple(notes),
-    )
+    return notes
 
 
 def _below(tree: _Tree, link: str, top: str) -> bool:

@@ -18,7 +18,7 @@ VECTOR_OPTIONS = {"--q", "--qd", "--qdd", "--tau", "--wrench"}
 
 #: Further sub-commands, each a module with ``HELP``, ``add_arguments(parser)`` and
 #: ``main(args) -> int`` (exit code); such a module keeps its heavy imports inside ``main``.
-PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench"}
+PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench.command"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -73,30 +73,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from adapters.registry import make_engine
     from cases.catalog import resolve_robot
-    from reports.evaluate import State, evaluate, parse_quantities
-    from reports.vectors import parse_vector
+    from reports.eval_command import eval_quantities, parse_quantities, parse_state
 
     robot = resolve_robot(args.robot)
     n = robot.n
     quantities = parse_quantities(args.quantities)
-    q = parse_vector("--q", args.q, n)
-    qd = parse_vector("--qd", args.qd, n) if args.qd else np.zeros(n)
-    state = State(
-        q=q,
-        qd=qd,
-        qdd=parse_vector("--qdd", args.qdd, n) if args.qdd else None,
-        tau=parse_vector("--tau", args.tau, n) if args.tau else None,
-        wrench=parse_vector("--wrench", args.wrench, 6) if args.wrench else None,
-    )
+    state, given = parse_state(n, args.q, args.qd, args.qdd, args.tau, args.wrench)
     engine = make_engine(args.engine, robot, args.rotor_model)
-    out = {"robot": robot.name, "engine": args.engine, "n": n, "q": q.tolist(), "qd": qd.tolist()}
+    out = {"robot": robot.name, "engine": args.engine, "n": n, "q": state.q.tolist(), "qd": state.qd.tolist()}
     if args.rotor_model:
         out["rotor_model"] = args.rotor_model
-    out.update(evaluate(engine, state, quantities))
+    out.update(eval_quantities(engine, state, given, quantities))
     for note in robot.notes:  # e.g. URDF links without inertial data, dropped branches
         print(f"robocheck: note: {note}", file=sys.stderr)
     print(json.dumps(out, indent=2))
@@ -124,7 +113,8 @@ def cmd_cases(args: argparse.Namespace) -> int:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from reports.run import print_summary, run, settings_from
+    from reports.run import run, settings_from
+    from reports.summary import print_summary
 
     def split(text: str | None) -> list[str] | None:
         return [t.strip() for t in text.split(",") if t.strip()] if text else None
@@ -132,7 +122,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     settings = settings_from(split(args.robots), split(args.engines), args.n, args.seed, split(args.quantities),
                              args.tol, args.rotor_model)
     if args.properties:
-        from reports.properties import check_available
+        from reports.property_suite import check_available
 
         check_available()  # before anything is written (exit 2)
     out = Path(args.out)
@@ -140,7 +130,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     print_summary(summary, out)
     props_failed = False
     if args.properties:
-        from reports.properties import failed, print_properties
+        from reports.property_suite import failed, print_properties
 
         print_properties(summary["properties"])
         props_failed = failed(summary["properties"])

@@ -46,8 +46,10 @@ def _call(fn: Callable[..., Any], args: list[np.ndarray]) -> np.ndarray:
     return np.asarray(fn(*args), dtype=float)
 
 
-def evaluate(engine: Any, quantity: str, states: State) -> Evaluation:
-    """Evaluate one quantity over all samples (batched for engines that say so)."""
+def engine_values(engine: Any, quantity: str, states: State) -> Evaluation:
+    """The values of one quantity of ``engine`` over all samples of ``states``: in one call for
+    engines that say they are batched, else (or when that call fails) one sample at a time, so
+    that a failure is attributed to its sample."""
     method, needs = QUANTITIES[quantity]
     fn = getattr(engine, method, None)
     if fn is None:
@@ -136,9 +138,9 @@ def crosscheck_robot(
 ) -> RobotResult:
     """Compare ``engines`` (name -> built engine) with the reference on ``states``."""
     ref_engine = RefmodelEngine(robot, rotor_model)
-    ref = {q: evaluate(ref_engine, q, states) for q in quantities}
+    ref = {q: engine_values(ref_engine, q, states) for q in quantities}
     scales = tp.robot_scales(robot)
-    M_ref = ref["M"].values if "M" in ref else evaluate(ref_engine, "M", states).values
+    M_ref = ref["M"].values if "M" in ref else engine_values(ref_engine, "M", states).values
     cond = tp.condition_numbers(M_ref) if M_ref is not None else None
     rows: list[Block] = []
     results: dict[str, dict[str, Evaluation]] = {}
@@ -146,7 +148,7 @@ def crosscheck_robot(
     for name, engine in engines.items():
         results[name] = {}
         for quantity in quantities:
-            ev = evaluate(engine, quantity, states)
+            ev = engine_values(engine, quantity, states)
             results[name][quantity] = ev
             rows += _rows(name, quantity, ev, ref[quantity], scales, cond, tol, scale_of)
     if rotor_model == "armature" and any(j.rotor is not None and j.rotor.inertia for j in robot.joints):
@@ -161,9 +163,6 @@ def crosscheck_robot(
             if len(bad):
                 result.localisation[name] = localise_engine(robot, ref_engine, engine, states, bad, rotor_model)
     return result
-
-
-#: The verdicts, in the order of their codes in a :class:`Block`.
 
 
 @dataclass
@@ -267,7 +266,7 @@ def _rotor_rows(robot: Robot, states: State, ref: dict[str, Evaluation], scales:
     full = RefmodelEngine(robot, "full")
     out = []
     for quantity in (q for q in ROTOR_SENSITIVE if q in quantities):
-        ev = evaluate(full, quantity, states)
+        ev = engine_values(full, quantity, states)
         ref_values = ref[quantity].values
         if ev.values is None or ref_values is None:
             continue

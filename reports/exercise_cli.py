@@ -52,7 +52,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _list() -> int:
-    from cases.exercises import ANSWERS_DIR, exercise_names, load_exercise
+    from cases.exercises.loading import ANSWERS_DIR, exercise_names, load_exercise
 
     rows = []
     for name in exercise_names():
@@ -86,7 +86,7 @@ def _skeleton(ex: Any) -> list[str]:
 
 
 def _show(spec: str) -> int:
-    from cases.exercises import load_exercise
+    from cases.exercises.loading import load_exercise
 
     ex = load_exercise(spec)
     print(f"{ex.name}: {ex.title}\nsource: {ex.source}\n{ex.task.strip()}\n")
@@ -101,15 +101,16 @@ def _show(spec: str) -> int:
 
 
 def _check(args: argparse.Namespace) -> int:
-    from cases.answer_parser import AnswerError
-    from cases.exercises import load_answer, load_exercise
+    from cases.exercises.answer_files import load_answer
+    from cases.exercises.loading import load_exercise
+    from cases.exercises.parser import AnswerError
 
     if args.samples < 1 or args.samples > 10_000:
         raise AnswerError("--samples", "", f"expected 1..10000, got {args.samples}")
     ex = load_exercise(args.exercise)
     answer = load_answer(args.answer, ex)  # parsed and validated before any SymPy work
 
-    from cases.exercise_check import check_answer, format_result
+    from cases.exercises.checking import check_answer, format_result
 
     result = check_answer(answer, seed=args.seed, samples=args.samples)
     if args.json:
@@ -126,8 +127,8 @@ def _check(args: argparse.Namespace) -> int:
 def _derive(args: argparse.Namespace) -> int:
     import sympy as sp
 
-    from cases.exercise_hints import show
-    from cases.exercise_reference import derive
+    from cases.exercises.derive import derive
+    from cases.exercises.hints import show
     from refmodel.symbolic import to_latex
 
     M, n = derive(args.robot, args.quantity, coefficients=args.coefficients)
@@ -179,7 +180,7 @@ def render_html(result: Any, path: Path) -> Path:
 
     from refmodel.errors import RobocheckError
 
-    templates = Path(__file__).parent / "templates"
+    templates = Path(__file__).parent / "html" / "templates"
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(templates)),
                              autoescape=jinja2.select_autoescape(["html", "xml"]), undefined=jinja2.StrictUndefined)
     html = env.get_template("exercise.html").render(

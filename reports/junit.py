@@ -23,6 +23,7 @@ def _causes(summary: dict[str, Any], robot: str, engine: str) -> str:
 
 
 def junit_xml(summary: dict[str, Any]) -> str:
+    """The JUnit XML text of a run's summary (:func:`reports.summary.build_summary`)."""
     cells = summary["cells"]
     failures = sum(c["verdict"] in (tp.DISCREPANCY,) for c in cells)
     errors = sum(c["verdict"] == tp.ERROR for c in cells)

@@ -1,6 +1,6 @@
 """A pytest plugin that records the property suite's results for the report (``-p reports.property_plugin``).
 
-Loaded by :func:`reports.properties.run_suite` into the pytest subprocess that runs
+Loaded by :func:`reports.property_suite.run_suite` into the pytest subprocess that runs
 ``cases.properties``. For every test it records the engine (the ``robocheck_engine_spec``
 parameter), the properties the test exercised and how many examples (robots) each ran
 (the increase of :data:`cases.properties.harness.EXAMPLES` during the test), the outcome

@@ -1,5 +1,10 @@
 """``robocheck run``: robots x engines x quantities cross-checked, written incrementally.
 
+The settings of a run (:class:`RunSettings`), the check of one robot against every engine
+(:func:`check_one_robot`), and the runner: robots one at a time, each written as a part
+(:mod:`reports.parts`) when it is done, then the result files assembled (:func:`assemble`;
+the matrix and summary.json: :mod:`reports.summary`).
+
 Layout of the output folder::
 
     run.json          the settings (robots, engines, N, seed, quantities, tol, rotor model)
@@ -8,7 +13,7 @@ Layout of the output folder::
     results.csv       all rows (robot, engine, quantity, sample, abs_err, rel_err, tol, verdict, seed, message)
     summary.json      the matrix robot x engine x quantity: worst relative error and verdict
     junit.xml         one test case per robot x engine x quantity
-    index.html        the report (reports/html.py)
+    index.html        the report (reports/html/)
 
 An interrupted run keeps the robots it finished; ``--resume`` computes only the missing
 ones (same settings required) and assembles the same results as an uninterrupted run.
@@ -17,13 +22,9 @@ A robot or engine that fails to build becomes an ``error`` row; the run goes on.
 
 from __future__ import annotations
 
-import functools
 import json
-import os
-import shutil
 import sys
 import time
-from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -37,8 +38,17 @@ from refmodel.errors import RobocheckError
 from refmodel.sampling import sample_states
 from reports import tolerances as tp
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
-from reports.csv_rows import write_csv
-from reports.rows import as_loaded, concat_rows, group_ids, read_part
+from reports.parts import (
+    Part,
+    atomic_write,
+    clear_parts,
+    concatenate_parts,
+    has_part,
+    json_default,
+    load_parts,
+    write_part,
+)
+from reports.summary import build_summary
 
 
 class RunSettingsMismatch(RobocheckError, ValueError):
@@ -62,6 +72,7 @@ class RunSettings:
 
 
 def default_engines() -> tuple[str, ...]:
+    """Every available engine except the reference."""
     from adapters.registry import available_engines
 
     return tuple(e for e in available_engines() if e != REFERENCE)
@@ -89,12 +100,6 @@ def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples
         if q not in ALL_QUANTITIES:
             raise RobocheckError(f"--quantities: unknown quantity {q!r} (known: {', '.join(ALL_QUANTITIES)})")
     return RunSettings(tuple(robots), tuple(engines), n_samples, seed, tuple(quantities), tol, rotor_model)
-
-
-def _atomic_write(path: Path, write: Callable[[Path], object]) -> None:
-    tmp = path.with_name(path.name + ".part")
-    write(tmp)
-    os.replace(tmp, path)
 
 
 def _progress(i: int, total: int, label: str, t0: float) -> None:
@@ -170,14 +175,27 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     """Compute (or complete, with ``resume``) the run into ``out``; returns the summary.
 
     ``properties``: also run the property suite on the engines under this Hypothesis profile
-    (:func:`reports.properties.run_suite`; always re-run, also on ``resume``).
+    (:func:`reports.property_suite.run_suite`; always re-run, also on ``resume``).
     """
     from reports.allocator import keep_freed_memory
 
     keep_freed_memory()  # the batched reference's temporaries are reused, not page-faulted (docs/performance.md)
+    _start_or_resume(out, settings, resume)
+    t0 = time.perf_counter()
+    fresh = _check_robots(out, settings, resume, t0)
+    props = None
+    if properties:
+        from reports.property_suite import run_suite
+
+        props = run_suite(settings.engines, out, properties)
+    return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props, parts=fresh)
+
+
+def _start_or_resume(out: Path, settings: RunSettings, resume: bool) -> None:
+    """Prepare ``out``: with ``resume`` and a run.json there, check that it holds these settings
+    (the parts are kept); otherwise delete the parts and write run.json."""
     out.mkdir(parents=True, exist_ok=True)
-    parts = out / "parts"
-    parts.mkdir(exist_ok=True)
+    (out / "parts").mkdir(exist_ok=True)
     manifest = out / "run.json"
     if resume and manifest.exists():
         old = json.loads(manifest.read_text())
@@ -185,223 +203,57 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
             raise RunSettingsMismatch(f"{manifest}: settings: --resume needs the same settings as the "
                                       f"interrupted run ({old}), got {settings.to_json()}")
     else:
-        for f in parts.glob("*"):
-            f.unlink()
-        _atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
-    t0 = time.perf_counter()
+        clear_parts(out)
+        atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
+
+
+def _check_robots(out: Path, settings: RunSettings, resume: bool, t0: float) -> dict[int, Part]:
+    """Check the robots one at a time, each written as its part (with ``resume``, a robot whose
+    part is there is kept); returns the parts computed here, so that they are not read back."""
     total = len(settings.robots)
-    fresh: dict[int, tuple[pd.DataFrame, dict[str, Any]]] = {}  # parts computed here: not read back
+    fresh: dict[int, Part] = {}
     for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots))):
-        stem = parts / f"{i:03d}"
-        if resume and stem.with_suffix(".csv").exists() and stem.with_suffix(".json").exists():
+        if resume and has_part(out, i):
             _progress(i + 1, total, f"{label} (kept)", t0)
             continue
         _progress(i, total, label, t0)
-        try:
-            rows, notes = check_one_robot(spec, settings, label)
-        except Exception as e:  # a robot failing to load or crashing: an error row, the run goes on
-            msg = f"{type(e).__name__}: {e}".splitlines()[0]
-            rows = pd.DataFrame([{"robot": label, "engine": "(robot)", "quantity": "build",
-                                  "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
-                                  "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
-            notes = {"robot": label, "error": msg, "localisation": {}}
-
-        notes_text = json.dumps(notes, indent=2, default=_json)
-
-        def write_notes(p: Path, text: str = notes_text) -> None:
-            p.write_text(text)
-
-        _atomic_write(stem.with_suffix(".json"), write_notes)
-        rows = as_loaded(rows)
-
-        def write_rows(p: Path, r: pd.DataFrame = rows) -> None:
-            write_csv(r, p)
-
-        _atomic_write(stem.with_suffix(".csv"), write_rows)
-        fresh[i] = (rows, json.loads(notes_text))  # the notes as load_parts reads them back
+        rows, notes = _check_or_error_row(spec, settings, label)
+        fresh[i] = write_part(out, i, rows, notes)
     _progress(total, total, "done", t0)
-    props = None
-    if properties:
-        from reports.properties import run_suite
-
-        props = run_suite(settings.engines, out, properties)
-    return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props, parts=fresh)
+    return fresh
 
 
-def _json(o: Any) -> Any:
-    if isinstance(o, (np.integer,)):
-        return int(o)
-    if isinstance(o, (np.floating,)):
-        return float(o)
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    raise TypeError(type(o).__name__)
-
-
-def load_parts(out: Path, settings: RunSettings,
-               parts: dict[int, tuple[pd.DataFrame, dict[str, Any]]] | None = None,
-               ) -> tuple[pd.DataFrame, list[dict[str, Any]]]:
-    """All rows and notes of the run, in robot order (:mod:`reports.rows`): from ``parts``
-    (robot index -> rows as :func:`reports.rows.as_loaded` gives them, notes as JSON gives
-    them) where given, else from the part files."""
-    frames, notes = [], []
-    for i in range(len(settings.robots)):
-        if parts is not None and i in parts:
-            frames.append(parts[i][0])
-            notes.append(parts[i][1])
-            continue
-        stem = out / "parts" / f"{i:03d}"
-        frames.append(read_part(stem.with_suffix(".csv")))
-        notes.append(json.loads(stem.with_suffix(".json").read_text()))
-    return concat_rows(frames), notes
-
-
-def _concatenate_parts(out: Path, settings: RunSettings, dest: Path) -> None:
-    """results.csv = the parts' rows in order under one header: the same text that writing the
-    loaded frame would give (the parts are written by the same writer), without formatting
-    every float a second time."""
-    with dest.open("wb") as fh:
-        if not settings.robots:
-            fh.write((",".join(COLUMNS) + "\n").encode())
-        for i in range(len(settings.robots)):
-            with (out / "parts" / f"{i:03d}.csv").open("rb") as part:
-                header = part.readline()
-                if i == 0:
-                    fh.write(header)
-                shutil.copyfileobj(part, fh)
-
-
-
-
-def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
-    """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
-    if not len(df):
-        return []
-    # Column-wise over integer group ids (per-group pandas operations on string columns cost
-    # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
-    gid = group_ids(df, ("robot", "engine", "quantity"))
-    G = int(gid.max()) + 1
-    row = np.arange(len(df))
-    first = np.full(G, len(df))
-    np.minimum.at(first, gid, row)
-    codes, uniques = pd.factorize(df.verdict)  # on a categorical: its codes, no string compared
-    uniques = list(uniques)
-    order = tp.VERDICT_ORDER
-    rank = np.array([order.index(v) if v in order else len(order) for v in uniques])[codes]
-
-    def is_verdict(v: str) -> np.ndarray:
-        return codes == uniques.index(v) if v in uniques else np.zeros(len(df), dtype=bool)
-
-    best = np.full(G, len(tp.VERDICT_ORDER))
-    np.minimum.at(best, gid, rank)
-    rel = pd.to_numeric(df.rel_err, errors="coerce").to_numpy(dtype=float)
-    finite = ~np.isnan(rel)
-    key = np.where(finite, rel, -np.inf)
-    top = np.full(G, -np.inf)
-    np.maximum.at(top, gid, key)
-    at_top = key == top[gid]  # per group: the first row holding its largest rel
-    worst = np.full(G, len(df))
-    np.minimum.at(worst, gid[at_top], row[at_top])
-    has_rel = np.bincount(gid, weights=finite, minlength=G) > 0
-    sample = df["sample"].to_numpy()
-    counts = {name: np.bincount(gid, weights=mask, minlength=G).astype(int) for name, mask in
-              (("samples", sample >= 0), ("discrepancies", is_verdict(tp.DISCREPANCY)),
-               ("errors", is_verdict(tp.ERROR)))}
-    codes, messages = pd.factorize(df.message)  # NaN -> -1
-    messages = list(messages)
-    has_msg = (codes >= 0) & np.array([isinstance(m, str) and m != "" for m in messages] + [False])[codes]
-    msg_row = np.full(G, len(df))
-    np.minimum.at(msg_row, gid[has_msg], row[has_msg])
-    robots, engines, quantities = (df[c].iloc[first].tolist() for c in ("robot", "engine", "quantity"))
-    verdict_of_first = df.verdict.iloc[first].tolist()
-    cells = []
-    for g in range(G):
-        w = worst[g]
-        cells.append({
-            "robot": robots[g], "engine": engines[g], "quantity": quantities[g],
-            "verdict": tp.VERDICT_ORDER[best[g]] if best[g] < len(tp.VERDICT_ORDER) else verdict_of_first[g],
-            "worst_rel_err": float(rel[w]) if has_rel[g] else None,
-            "worst_sample": int(sample[w]) if has_rel[g] else None,
-            "samples": int(counts["samples"][g]),
-            "discrepancies": int(counts["discrepancies"][g]),
-            "errors": int(counts["errors"][g]),
-            "message": messages[codes[msg_row[g]]] if msg_row[g] < len(df) else "",
-        })
-    return cells
+def _check_or_error_row(spec: str, settings: RunSettings, label: str) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """:func:`check_one_robot`; a robot failing to load or crashing gives one error row instead."""
+    try:
+        return check_one_robot(spec, settings, label)
+    except Exception as e:  # the run goes on
+        msg = f"{type(e).__name__}: {e}".splitlines()[0]
+        rows = pd.DataFrame([{"robot": label, "engine": "(robot)", "quantity": "build",
+                              "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
+                              "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
+        return rows, {"robot": label, "error": msg, "localisation": {}}
 
 
 def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True,
              properties: dict[str, Any] | None = None,
-             parts: dict[int, tuple[pd.DataFrame, dict[str, Any]]] | None = None) -> dict[str, Any]:
+             parts: dict[int, Part] | None = None) -> dict[str, Any]:
     """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts.
 
-    ``properties``: the property suite's results (:func:`reports.properties.run_suite`), kept
+    ``properties``: the property suite's results (:func:`reports.property_suite.run_suite`), kept
     in the summary under ``properties`` and shown in the report. ``parts``: the parts this
-    process computed, in memory (:func:`load_parts`), so they are not parsed back.
+    process computed, in memory (:func:`reports.parts.load_parts`), so they are not parsed back.
     """
-    df, notes = load_parts(out, settings, parts)
-    cells = matrix(df)
-    summary = {
-        "settings": settings.to_json(),
-        "versions": dict(engine_versions()),
-        "duration_s": round(duration, 3),
-        "robots": len(settings.robots),
-        "rows": len(df),
-        "discrepancies": int((df.verdict == tp.DISCREPANCY).sum()),
-        "errors": int((df.verdict == tp.ERROR).sum()),
-        "cells": cells,
-        "robot_notes": notes,
-        "policy": {"tol": settings.tol, "floor": tp.FLOOR,
-                   "qdd": "tol x cond(B) (solved quantity)", "scale": "max |X_ref| over the sweep, floored"},
-    }
-    if properties is not None:
-        summary["properties"] = properties
-    _atomic_write(out / "results.csv", lambda p: _concatenate_parts(out, settings, p))
-    _atomic_write(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=_json)))
+    n_robots = len(settings.robots)
+    df, notes = load_parts(out, n_robots, parts)
+    summary = build_summary(settings.to_json(), df, notes, duration=duration, properties=properties)
+    atomic_write(out / "results.csv", lambda p: concatenate_parts(out, n_robots, p))
+    atomic_write(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=json_default)))
     from reports.junit import junit_xml
 
-    _atomic_write(out / "junit.xml", lambda p: p.write_text(junit_xml(summary), encoding="utf-8"))
+    atomic_write(out / "junit.xml", lambda p: p.write_text(junit_xml(summary), encoding="utf-8"))
     if html:
         from reports.html import render_report
 
         render_report(out, df, summary)
     return summary
-
-
-@functools.cache
-def engine_versions() -> dict[str, str]:
-    """Versions of Python and the packages behind the results (read once per process)."""
-    import importlib.metadata as md
-
-    out = {"python": sys.version.split()[0]}
-    for dist in ("robocheck", "numpy", "pin", "mujoco", "pandas"):
-        try:
-            out[dist] = md.version(dist)
-        except md.PackageNotFoundError:
-            out[dist] = "not installed"
-    return out
-
-
-def print_summary(summary: dict[str, Any], out: Path) -> None:
-    """A compact terminal summary: one line per robot x engine, worst error and verdict."""
-    cells = [c for c in summary["cells"] if c["engine"] != REFERENCE]
-    by: dict[tuple[str, str], list[dict[str, Any]]] = {}
-    for c in cells:
-        by.setdefault((c["robot"], c["engine"]), []).append(c)
-    w = max((len(r) for r, _ in by), default=5)
-    for (robot, engine), cs in by.items():
-        bad = [c["quantity"] for c in cs if c["verdict"] in (tp.DISCREPANCY, tp.ERROR)]
-        worst = max((c["worst_rel_err"] for c in cs if c["worst_rel_err"] is not None
-                     and c["verdict"] != tp.MODELLING), default=None)
-        na = sum(c["verdict"] == tp.NOT_AVAILABLE for c in cs)
-        mark = "ok " if not bad else "BAD"
-        worst_s = f"{worst:.1e}" if worst is not None else "   -   "
-        extra = f"  not available: {na}" if na else ""
-        print(f"{mark} {robot:<{w}}  {engine:<10} worst rel err {worst_s}  "
-              f"{'discrepant: ' + ', '.join(bad) if bad else ''}{extra}")
-    s = summary["settings"]
-    verdict = "all agree" if not summary["discrepancies"] and not summary["errors"] else \
-        f"{summary['discrepancies']} discrepant samples, {summary['errors']} errors"
-    print(f"robocheck run: {summary['robots']} robots x {len(s['engines'])} engines x {len(s['quantities'])} "
-          f"quantities x {s['n_samples']} states (seed {s['seed']}): {verdict}; {summary['duration_s']:.1f} s; "
-          f"report: {out / 'index.html'}")

@@ -84,6 +84,7 @@ def robot_scales(robot: Robot) -> RobotScales:
 
 
 def verdict(rel_err: float, tol: float) -> str:
+    """``agrees`` when rel_err <= tol, else (also when not finite) ``discrepancy``."""
     if not np.isfinite(rel_err):
         return DISCREPANCY
     return AGREES if rel_err <= tol else DISCREPANCY

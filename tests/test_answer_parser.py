@@ -1,4 +1,4 @@
-"""The whitelist answer parser (cases/answer_parser.py, cases/answer_eval.py) and the hostile
+"""The whitelist answer parser (cases/exercises/parser.py, evaluation.py) and the hostile
 answer catalogue (tests/data/hostile_answers/ plus generated files).
 
 Expected values: SymPy expressions built by hand from the grammar's definition (precedence,
@@ -21,8 +21,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from cases.answer_eval import evaluate, to_sympy
-from cases.answer_parser import (
+from cases.exercises.answer_files import load_answer
+from cases.exercises.evaluation import numeric_values, to_sympy
+from cases.exercises.loading import load_exercise
+from cases.exercises.parser import (
     MAX_CHARS,
     MAX_DEPTH,
     AnswerError,
@@ -32,7 +34,6 @@ from cases.answer_parser import (
     parse_definitions,
     parse_expression,
 )
-from cases.exercises import load_answer, load_exercise
 
 ROOT = Path(__file__).resolve().parents[1]
 HOSTILE = ROOT / "tests" / "data" / "hostile_answers"
@@ -84,7 +85,7 @@ def test_numpy_evaluation_agrees_with_sympy():
     text = "a1 + 2 a2 c2 - a2 s12 qd1^2 / (1 + a3^2) + sqrt(a1^2 + 1) atan2(s3, c3) - 9.81 m2 d2 c1"
     p = parse_expression(text, NS)
     env = {k: rng.uniform(-2, 2, 7) for k in TABLE}
-    y = evaluate(p.node, env, 7)
+    y = numeric_values(p.node, env, 7)
     f = sp.lambdify(list(TABLE.values()), to_sympy(p.node, TABLE), "numpy")
     np.testing.assert_allclose(y, f(*(env[k] for k in TABLE)), rtol=1e-13)
 

@@ -23,7 +23,7 @@ from adapters.registry import make_engine
 from cases.catalog import resolve_robot
 from refmodel.errors import ShapeError
 from refmodel.sampling import sample_states
-from reports.crosscheck import QUANTITIES, evaluate
+from reports.crosscheck import QUANTITIES, engine_values
 
 RTOL = 1e-12
 ROBOTS = ["panda", "puma560", "stanford_arm", "planar_2r_rotors", "scara"]
@@ -102,7 +102,7 @@ def test_batched_mujoco_leaves_no_state_behind():
     assert not M.data.qfrc_applied.any()
 
 
-def test_make_engine_builds_batched_engines_and_evaluate_hands_them_the_batch(monkeypatch):
+def test_make_engine_builds_batched_engines_and_engine_values_hands_them_the_batch(monkeypatch):
     robot = resolve_robot("planar_2r_rotors")
     states = sample_states(robot, 5, seed=7)
     for name in ("pinocchio", "mujoco"):
@@ -118,7 +118,7 @@ def test_make_engine_builds_batched_engines_and_evaluate_hands_them_the_batch(mo
         return original(self, q)
 
     monkeypatch.setattr(PinocchioEngine, "mass_matrix", spy)
-    ev = evaluate(engine, "M", states)
+    ev = engine_values(engine, "M", states)
     assert calls == [(5, robot.n)] and ev.values.shape == (5, robot.n, robot.n)
     np.testing.assert_allclose(ev.values, RefmodelEngine(robot, "armature").mass_matrix(states.q), rtol=1e-12,
                                atol=1e-12)

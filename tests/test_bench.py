@@ -12,7 +12,7 @@ def test_quick_bench_prints_every_table(capsys):
     for needle in ("Panda (n = 7): time per configuration in us", "ref fast", "ref literal 1x1", "pin call",
                    "mj batch", "fast/pin", "random DH chains, ref fast", "exponent 8-32", "n=32",
                    "configurations fully cross-checked per second", "overhead: run / bare calls",
-                   "Peak resident memory", "Targets (issue 8)", "M: batched refmodel / pin crba per call",
+                   "Peak resident memory", "Targets", "M: batched refmodel / pin crba per call",
                    "cost of M grows no faster than n^2.5", "peak memory, batched reference"):
         assert needle in out, needle
     assert "failed" not in out

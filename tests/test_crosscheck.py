@@ -135,7 +135,7 @@ def test_an_engine_failing_on_some_samples_gives_error_rows_with_their_messages(
     compared as usual; the rows survive the CSV round trip of a run's parts."""
     from reports.csv_rows import write_csv
     from reports.rows import as_loaded, read_part
-    from reports.run import matrix
+    from reports.summary import matrix
 
     robot = resolve_robot("planar_2r")
     states = sample_states(robot, 200, 0)

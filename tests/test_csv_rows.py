@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 import reports.run as run_mod
 from reports.csv_rows import csv_text, write_csv
+from reports.parts import load_parts
 from reports.rows import COLUMNS, as_loaded, concat_rows, read_part
 
 SPECIAL_FLOATS = [0.0, -0.0, math.nan, math.inf, -math.inf, 5e-324, 2.2250738585072014e-308, 1e300, -1e-300,
@@ -84,8 +85,8 @@ def _run_tables(tmp_path, robots, engines, rotor_model):
     original = run_mod.assemble
 
     def spy(out, s, **kw):
-        seen["memory"] = run_mod.load_parts(out, s, kw.get("parts"))
-        seen["disk"] = run_mod.load_parts(out, s)
+        seen["memory"] = load_parts(out, len(s.robots), kw.get("parts"))
+        seen["disk"] = load_parts(out, len(s.robots))
         return original(out, s, **kw)
 
     run_mod.assemble = spy
@@ -118,9 +119,9 @@ def test_concat_rows_unites_categories():
 
 
 def test_report_groups_of_sample_rows_equal_a_groupby():
-    """reports.html._runs_by_key (slices of contiguous blocks) against pandas' groupby on a
+    """reports.html.model._runs_by_key (slices of contiguous blocks) against pandas' groupby on a
     table with two robots, rows with sample -1 and one (engine, quantity) split in two runs."""
-    from reports.html import _runs_by_key
+    from reports.html.model import _runs_by_key
 
     def block(robot, engine, quantity, samples):
         return pd.DataFrame({"robot": robot, "engine": engine, "quantity": quantity, "sample": samples,

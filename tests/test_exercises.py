@@ -1,4 +1,4 @@
-"""Exercises and their checker (cases/exercise_*.py, cases/exercises/, robocheck exercise).
+"""Exercises and their checker (cases/exercises/, robocheck exercise).
 
 Expected values: the bundled correct answers are typed from the seeds' closed forms
 (Siciliano's T_3^0, J of the planar arm, the ZYZ inverse of the wrist; De Luca's B, C, g in
@@ -21,13 +21,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from cases.answer_parser import AnswerError
 from cases.catalog import resolve_robot
-from cases.exercise_check import CORRECT, MISSING, NOT_CHECKED, SYMBOLIC, WRONG, check_answer, format_result
-from cases.exercise_hints import factor_hint, matrix_hint
-from cases.exercise_reference import Reference
-from cases.exercises import ANSWERS_DIR, EXERCISES_DIR, ExerciseError, exercise_names, load_answer, load_exercise
-from cases.trig_canonical import canonical, is_zero, simplify_is_zero
+from cases.exercises.answer_files import load_answer
+from cases.exercises.checking import check_answer, format_result
+from cases.exercises.hints import factor_hint, matrix_hint
+from cases.exercises.loading import ANSWERS_DIR, EXERCISES_DIR, ExerciseError, exercise_names, load_exercise
+from cases.exercises.parser import AnswerError
+from cases.exercises.reference import Reference
+from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, SYMBOLIC, WRONG
+from cases.exercises.trig_canonical import canonical, is_zero, simplify_is_zero
 from refmodel import coriolis, jacobians, kinematics, lagrange
 from refmodel import symbolic as rs
 

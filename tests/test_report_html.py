@@ -363,7 +363,7 @@ def test_reproduce_form_builds_the_command_of_any_row(browser, faulty_run):
 def test_svg_plot_is_well_formed_escaped_and_counts_every_sample():
     import xml.etree.ElementTree as ET
 
-    from reports.svgplot import StripRow, error_strips
+    from reports.html.svgplot import StripRow, error_strips
 
     rng = np.random.default_rng(0)
     rel = np.concatenate([10.0 ** rng.uniform(-17, -14, 40), [0.0, 0.0, np.inf, 3e-3, np.nan]])
@@ -388,7 +388,7 @@ def test_svg_plot_is_well_formed_escaped_and_counts_every_sample():
 
 
 def test_slugs_are_safe_and_unique():
-    from reports.html import slugify
+    from reports.html.model import slugify
 
     taken: set[str] = set()
     slugs = [slugify(s, taken) for s in ("<script>alert(1)</script>", "../../etc/passwd", "", "CON", "a b", "a-b",

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 from test_dynamics_identities import planar_2r, random_robot, robots
 
-from refmodel.dynamics import contact_torque
 from refmodel.errors import ShapeError
 from refmodel.integrators import NoConvergence, euler_step, implicit_midpoint_step, rk4_step
 from refmodel.lagrange import kinetic_energy, potential_energy
 from refmodel.robot import DHRow, Inertial, LinkSpec, Rotor, robot_from_dh
 from refmodel.sampling import sample_configurations
 from refmodel.simulate import simulate
+from refmodel.statics import static_torque
 
 EPS = np.finfo(float).eps
 
@@ -190,7 +190,7 @@ def test_power_balance_with_viscous_friction(with_input):
         power = -np.einsum("...i,i,...i->...", tr.qd, Fv, tr.qd)
         if with_input:
             tau = A * np.sin(w * tr.t[:, None, None])
-            power = power + np.einsum("...i,...i->...", tr.qd, tau - contact_torque(robot, tr.q, h))
+            power = power + np.einsum("...i,...i->...", tr.qd, tau - static_torque(robot, tr.q, h))
         dE = tr.energy[-1] - tr.energy[0]
         work = trapezoid(power, tr.t)
         np.testing.assert_allclose(dE, work, rtol=1e-4, atol=1e-4 * trapezoid(np.abs(power), tr.t).max())

@@ -22,9 +22,9 @@ from cases.properties.finite_differences import central_difference, fk_jacobian,
 from cases.properties.integrate import energy_residual
 from cases.properties.tolerances import FD_SAFETY, H, Scales, amax, rounding, scales
 from cases.properties.variants import rotated_about_gravity, with_gravity
-from cases.strategies import State
 from refmodel.dynamics import friction
 from refmodel.robot import Robot
+from refmodel.state import State
 
 
 @dataclass(frozen=True)

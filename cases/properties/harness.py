@@ -29,8 +29,9 @@ from adapters.registry import make_engine
 from cases.properties import checks
 from cases.properties.checks import Comparison, Context, ProtocolViolation
 from cases.properties.counterexamples import write_counterexample
-from cases.strategies import State, robots_with_states
+from cases.strategies import robots_with_states
 from refmodel.robot import Robot, robot_from_dh
+from refmodel.state import State
 
 VERTICAL_GRAVITY = st.one_of(st.just((0.0, 0.0, -9.81)),
                              st.floats(-20.0, 20.0).map(lambda gz: (0.0, 0.0, float(gz))))
@@ -100,6 +101,12 @@ class Case:
         p.text(repr(self))
 
 
+def _first_joint_range(robot: Robot) -> tuple[float, float]:
+    """Range of q_1: the first joint's limits, else [-pi, pi] rad (revolute) or [-1, 1] m (prismatic)."""
+    j = robot.joints[0]
+    return j.limits if j.limits else ((-math.pi, math.pi) if j.kind == "revolute" else (-1.0, 1.0))
+
+
 @st.composite
 def _cases(draw: st.DrawFn, prop: Property, max_joints: int | None = None) -> Case:
     options = dict(prop.robot_options)
@@ -108,8 +115,7 @@ def _cases(draw: st.DrawFn, prop: Property, max_joints: int | None = None) -> Ca
     robot, state = draw(robots_with_states(**options))
     extras: dict[str, float] = {}
     if "q1" in prop.extras:
-        j = robot.joints[0]
-        lo, hi = j.limits if j.limits else ((-math.pi, math.pi) if j.kind == "revolute" else (-1.0, 1.0))
+        lo, hi = _first_joint_range(robot)
         extras["q1"] = draw(st.floats(lo, hi, allow_subnormal=False))
     if "gravity_scale" in prop.extras:
         extras["gravity_scale"] = draw(st.one_of(st.just(-1.0), st.floats(-3.0, 3.0, allow_subnormal=False)))
@@ -169,8 +175,7 @@ def keep_joints(case: Case, keep: tuple[int, ...]) -> Case:
     state = State(q=st_.q[idx], qd=st_.qd[idx], qdd=st_.qdd[idx], tau=st_.tau[idx], wrench=st_.wrench)
     extras = dict(case.extras)
     if "q1" in extras:
-        j = reduced.joints[0]
-        lo, hi = j.limits if j.limits else ((-math.pi, math.pi) if j.kind == "revolute" else (-1.0, 1.0))
+        lo, hi = _first_joint_range(reduced)
         extras["q1"] = min(hi, max(lo, extras["q1"]))
     return Case(reduced, state, extras)
 

@@ -30,10 +30,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cases.properties.tolerances import H, Scales, amax, rounding
-from cases.strategies import State
 from refmodel.dynamics import friction
 from refmodel.integrators import rk4_step
 from refmodel.robot import Robot
+from refmodel.state import State
 
 STEPS = 20
 DT_MAX = 1e-3

@@ -1,0 +1,185 @@
+"""Answer files (TOML): loading and validation against their exercise, no SymPy.
+
+An **answer** (written by a student) names the exercise and gives each entry::
+
+    exercise = "dynamics_deluca_2r"    # optional; checked when present
+    student = "..."                    # optional free text
+    [definitions]                      # optional abbreviations, in order, each may use the earlier
+    k = "a2*s2"
+    [answer]
+    B = [["a1 + 2 a2 c2", "a3 + a2 c2"], ["a3 + a2 c2", "a3"]]
+    g = ["a4 c1 + a5 c12", "a5 c12"]   # a vector may be flat
+
+Expressions follow :mod:`cases.exercises.parser`, in the names the entry allows (a
+definition may only stand for names the entry could use itself). Matrices are TOML lists
+of rows (a 1 x 1 matrix may be a bare expression, a vector a flat list); matrix indices in
+messages are 1-based (``B[1,2]``). Limits: :data:`MAX_MATRIX` rows and columns,
+:data:`MAX_ENTRIES` entries, :data:`MAX_TOTAL_TERMS` expanded terms in the whole answer,
+:data:`MAX_BRANCHES` alternatives per condition. Every problem raises
+:class:`~cases.exercises.parser.AnswerError` with ``FILE: FIELD: problem`` (exit code 2 in
+the CLI).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cases.exercises.loading import EntrySpec, Exercise, ExpressionFields, read_toml
+from cases.exercises.parser import (
+    AnswerError,
+    Condition,
+    Namespace,
+    Parsed,
+    ParseError,
+    free_names,
+    parse_condition,
+    parse_definitions,
+    relations,
+)
+
+MAX_MATRIX = 12
+MAX_ENTRIES = 64
+MAX_TOTAL_TERMS = 500_000
+MAX_BRANCHES = 16
+
+
+@dataclass(frozen=True)
+class Answer:
+    """A parsed answer: per entry key a value of the entry's kind.
+
+    matrix / factorisation / dh_table / ik_solutions: rows of :class:`Parsed`;
+    condition: :class:`Condition`; text: str. ``definitions`` in order.
+    """
+
+    path: Path
+    exercise: Exercise
+    definitions: dict[str, Parsed]
+    values: dict[str, Any]
+    student: str = ""
+
+
+def _names_through(node_names: Iterable[str], definitions: dict[str, set[str]]) -> set[str]:
+    out = set()
+    for x in node_names:
+        out |= definitions.get(x, {x})
+    return out
+
+
+class _AnswerFields(ExpressionFields):
+    """The reader of an answer file: entry expressions may use the answer's definitions (only
+    for names the entry allows), and the expanded size of the whole answer is bounded."""
+
+    def __init__(self, file: str) -> None:
+        super().__init__(file, AnswerError)
+        self.defs: dict[str, Parsed] = {}
+        self.total = 0
+        # the names each definition finally stands for (transitively)
+        self.def_names: dict[str, set[str]] = {}
+
+    def define(self, definitions: dict[str, Parsed]) -> None:
+        self.defs = definitions
+        for name, p in definitions.items():
+            self.def_names[name] = _names_through(free_names(p.node), self.def_names)
+
+    def _with_definitions(self, ns: Namespace) -> Namespace:
+        return Namespace(ns.n, ns.joint_vars, ns.parameters, {k: p.size for k, p in self.defs.items()})
+
+    def _allowed(self, names: Iterable[str], where: str, ns: Namespace) -> None:
+        bad = sorted(_names_through(names, self.def_names) - ns.known())
+        if bad:
+            raise self.fail(where, f"uses {', '.join(bad)} (through a definition), which this entry may not use "
+                                   f"(allowed: {ns.describe()})")
+
+    def entry_expr(self, value: Any, where: str, spec: EntrySpec) -> Parsed:
+        ns = spec.namespace
+        p = self.expr(value, where, self._with_definitions(ns))
+        self._allowed(free_names(p.node), where, ns)
+        self.total += p.size.terms
+        if self.total > MAX_TOTAL_TERMS:
+            raise self.fail(where, f"the answer as a whole is too large (over {MAX_TOTAL_TERMS} terms expanded)")
+        return p
+
+    def matrix(self, value: Any, where: str, spec: EntrySpec, shape: tuple[int, int]) -> list[list[Parsed]]:
+        r, c = shape
+        what = f"a {r} x {c} matrix (a list of {r} rows of {c} expressions)"
+        if not isinstance(value, list):
+            if (r, c) == (1, 1):
+                return [[self.entry_expr(value, where, spec)]]
+            raise self.fail(where, f"expected {what}, got {type(value).__name__}")
+        if len(value) > MAX_MATRIX or any(isinstance(v, list) and len(v) > MAX_MATRIX for v in value):
+            raise self.fail(where, f"matrix larger than {MAX_MATRIX} x {MAX_MATRIX}; expected {what}")
+        if value and not any(isinstance(v, list) for v in value) and 1 in (r, c) and len(value) == r * c:
+            flat = [self.entry_expr(v, f"{where}[{k + 1}]", spec) for k, v in enumerate(value)]
+            return [[x] for x in flat] if c == 1 else [flat]
+        if len(value) != r or not all(isinstance(v, list) for v in value):
+            got = f"{len(value)} rows" if all(isinstance(v, list) for v in value) else "a list that is not rows"
+            raise self.fail(where, f"expected {what}, got {got}")
+        out = []
+        for i, row in enumerate(value):
+            if len(row) != c:
+                raise self.fail(f"{where}[{i + 1}]", f"expected {c} expressions in row {i + 1}, got {len(row)}")
+            out.append([self.entry_expr(v, f"{where}[{i + 1},{j + 1}]", spec) for j, v in enumerate(row)])
+        return out
+
+    def condition(self, value: Any, where: str, spec: EntrySpec) -> Condition:
+        items = value if isinstance(value, list) else [value]
+        if not items or len(items) > 32:
+            raise self.fail(where, "expected a condition string or a list of 1..32 of them (all must hold)")
+        conds = []
+        ns = spec.namespace
+        ns_full = self._with_definitions(ns)
+        for k, v in enumerate(items):
+            w = f"{where}[{k + 1}]" if isinstance(value, list) else where
+            try:
+                conds.append(parse_condition(v, ns_full))
+            except ParseError as e:
+                raise self.fail(w, str(e)) from None
+        for cond in conds:
+            for rel in relations(cond):
+                self._allowed(free_names(rel.lhs) | free_names(rel.rhs), where, ns)
+        branches = [tuple(itertools.chain.from_iterable(combo))
+                    for combo in itertools.product(*(c.branches for c in conds))]
+        if len(branches) > MAX_BRANCHES:
+            raise self.fail(where, f"{len(branches)} alternatives ('or') in total (limit {MAX_BRANCHES})")
+        return Condition(tuple(branches))
+
+
+def load_answer(path: str | Path, exercise: Exercise) -> Answer:
+    """Read, parse and validate an answer file against ``exercise`` (no SymPy involved)."""
+    path = Path(path)
+    raw = read_toml(path, AnswerError)
+    f = _AnswerFields(str(path))
+    f.table(raw, "", {"exercise", "student", "notes", "definitions", "answer"})
+    if "exercise" in raw and raw["exercise"] not in (exercise.name, exercise.path.stem):
+        raise f.fail("exercise", f"this answer is for {raw['exercise']!r}, not for {exercise.name!r}")
+    try:
+        defs = parse_definitions(f.table(raw.get("definitions", {}), "definitions"), exercise.all_names())
+    except ParseError as e:
+        raise f.fail("definitions", str(e)) from None
+    keys = {e.key for e in exercise.entries}
+    ans = f.table(raw.get("answer"), "answer", keys) if "answer" in raw else None
+    if ans is None:
+        raise f.fail("answer", f"missing [answer] table (entries: {', '.join(e.key for e in exercise.entries)})")
+    if len(ans) > MAX_ENTRIES:
+        raise f.fail("answer", f"more than {MAX_ENTRIES} entries")
+    f.define(defs)
+    values: dict[str, Any] = {}
+    for spec in exercise.entries:
+        if spec.key not in ans:
+            continue
+        v, w = ans[spec.key], f"answer.{spec.key}"
+        if spec.kind in ("matrix", "factorisation", "dh_table"):
+            values[spec.key] = f.matrix(v, w, spec, spec.shape)
+        elif spec.kind == "ik_solutions":
+            if not isinstance(v, list) or not v or len(v) > 16:
+                raise f.fail(w, f"expected a list of solutions, each a list of {exercise.model.n} expressions")
+            values[spec.key] = f.matrix(v, w, spec, (len(v), exercise.model.n))
+        elif spec.kind == "condition":
+            values[spec.key] = f.condition(v, w, spec)
+        else:
+            values[spec.key] = f.text(v, w)
+    return Answer(path, exercise, defs, values, str(raw.get("student", "")))

@@ -1,0 +1,424 @@
+"""Exercise files (TOML): loading and validation, no SymPy.
+
+An **exercise** (``cases/exercises/NAME.toml``) states a task on a robot and the form of
+the answer::
+
+    name = "dynamics_deluca_2r"
+    title = "B(q), C(q, qd), g(q) of the 2R arm in the vertical plane"
+    source = "De Luca, Robotics 2, 'Dynamic model of a 2R robot' (seed 000)"
+    task = "..."                       # shown by `robocheck exercise show`
+
+    [model]                            # a symbolic DH robot (or robot = "bundled_name",
+                                       # or from = "other_exercise" to reuse its model)
+    parameters = { l1 = "positive", d1 = "real", ... }   # domain: positive | nonnegative | real
+    gravity = ["0", "-g0", "0"]        # g_0 in base axes (dynamics only)
+    coefficients = { a1 = "I_c1zz + m1 d1^2 + ...", ... }  # optional dynamic coefficients
+    instance = { robot = "deluca_2r", values = { l1 = 1.0, ... } }  # optional numeric twin
+
+    [[model.links]]                    # one per DH row, A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)
+    joint = "revolute"                 # the joint variable adds to theta (revolute) or d (prismatic)
+    a = "l1"; alpha = "0"; d = "0"; theta = "0"
+    mass = "m1"; com = ["-l1 + d1", "0", "0"]; inertia = { zz = "I_c1zz" }  # dynamics only
+
+    [[entries]]                        # what the answer must contain
+    key = "B"                          # the key in the answer's [answer] table
+    kind = "matrix"                    # matrix | dh_table | ik_solutions | condition | factorisation | text
+    quantity = "B"                     # fk | J | B | B_link | C | c | g | T | U   (matrix kind)
+    rows = [1, 2, 6]                   # optional 1-based row / column selection (cols likewise)
+    link = 3                           # B_link: contribution of link 3 to B
+    space = "physical"                 # or "coefficients": compare in a1..ak as free symbols
+    subs = { a2 = "0" }                # optional substitution applied to the reference
+
+Expressions follow :mod:`cases.exercises.parser`. Every problem raises
+:class:`ExerciseError` with ``FILE: FIELD: problem`` (exit code 2 in the CLI), through the
+field reader of :mod:`refmodel.toml_fields`. Answer files are read by
+:mod:`cases.exercises.answer_files`, with the same file limits (:func:`read_toml`).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from cases.exercises.parser import AnswerError, Namespace, Parsed, ParseError, check_name, parse_expression
+from refmodel.toml_fields import FieldReader
+
+EXERCISES_DIR = Path(__file__).parent
+ANSWERS_DIR = EXERCISES_DIR / "answers"
+
+MAX_FILE_BYTES = 256_000
+
+DOMAINS = ("positive", "nonnegative", "real")
+KINDS = ("matrix", "dh_table", "ik_solutions", "condition", "factorisation", "text")
+QUANTITIES = ("fk", "J", "B", "B_link", "C", "c", "g", "T", "U")
+CHECKS = ("vanish", "positive_definite", "diagonal_positive")
+
+
+class ExerciseError(AnswerError):
+    """A malformed exercise file (``FILE: FIELD: problem``)."""
+
+
+# --------------------------------------------------------------------------- data
+
+
+@dataclass(frozen=True)
+class LinkModel:
+    """One DH row of a symbolic model with its (optional) inertial data."""
+
+    joint: str
+    a: Parsed
+    alpha: Parsed
+    d: Parsed
+    theta: Parsed
+    mass: Parsed | None = None
+    com: tuple[Parsed, ...] | None = None
+    inertia: dict[str, Parsed] | None = None  # xx yy zz xy xz yz (missing = 0)
+
+
+@dataclass(frozen=True)
+class Model:
+    """The robot of an exercise: symbolic DH links, or a bundled robot by name."""
+
+    parameters: dict[str, str]
+    links: tuple[LinkModel, ...] = ()
+    robot: str | None = None
+    n_robot: int = 0
+    gravity: tuple[Parsed, ...] | None = None
+    coefficients: dict[str, Parsed] = field(default_factory=dict)
+    instance: dict[str, Any] | None = None
+
+    @property
+    def n(self) -> int:
+        return len(self.links) if self.links else self.n_robot
+
+    @property
+    def dynamic(self) -> bool:
+        return bool(self.links) and all(lk.mass is not None for lk in self.links)
+
+
+@dataclass(frozen=True)
+class EntrySpec:
+    """One entry the answer must give (see the module docstring for the fields)."""
+
+    key: str
+    kind: str
+    title: str = ""
+    quantity: str | None = None
+    rows: tuple[int, ...] | None = None
+    cols: tuple[int, ...] | None = None
+    link: int | None = None
+    space: str = "physical"
+    subs: dict[str, Parsed] = field(default_factory=dict)
+    check: str | None = None
+    targets: tuple[Parsed, ...] = ()
+    require: str = "equivalent"
+    box: dict[str, tuple[float, float]] = field(default_factory=dict)
+    skew: bool | None = None
+    count: int | None = None
+    shape: tuple[int, int] = (1, 1)
+    namespace: Namespace = field(default_factory=Namespace)
+
+
+@dataclass(frozen=True)
+class Exercise:
+    name: str
+    title: str
+    source: str
+    task: str
+    path: Path
+    model: Model
+    entries: tuple[EntrySpec, ...]
+    target_names: tuple[str, ...] = ()
+    target_rotation: tuple[tuple[float, ...], ...] | None = None
+    target_tolerance: float = 1e-8
+
+    def entry(self, key: str) -> EntrySpec:
+        return next(e for e in self.entries if e.key == key)
+
+    def all_names(self) -> Namespace:
+        """The broadest namespace (answer definitions are parsed against it)."""
+        return Namespace(self.model.n, True, (*self.model.parameters, *self.model.coefficients, *self.target_names))
+
+
+# --------------------------------------------------------------------------- TOML reading
+
+
+def read_toml(path: Path, error: type[AnswerError]) -> dict[str, Any]:
+    """The parsed TOML of an exercise or answer file of at most MAX_FILE_BYTES UTF-8 bytes."""
+    name = str(path)
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise error(name, "file", "no such file") from None
+    except OSError as e:
+        raise error(name, "file", f"cannot read ({e.strerror})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise error(name, "file", f"{len(raw)} bytes, larger than the limit of {MAX_FILE_BYTES}")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise error(name, "file", f"not UTF-8 text (byte {e.start})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise error(name, "file", f"not valid TOML: {e}") from None
+    except RecursionError:
+        raise error(name, "file", "not valid TOML: nested too deeply") from None
+
+
+class ExpressionFields(FieldReader[AnswerError]):
+    """The field reader of exercise and answer files, with expressions and names."""
+
+    def text(self, value: Any, where: str) -> str:
+        """``value`` if it is a string."""
+        if not isinstance(value, str):
+            raise self.fail(where, f"expected a string, got {type(value).__name__}")
+        return value
+
+    def expr(self, value: Any, where: str, ns: Namespace) -> Parsed:
+        """``value`` parsed as an expression in the names of ``ns``."""
+        try:
+            return parse_expression(value, ns)
+        except ParseError as e:
+            raise self.fail(where, str(e)) from None
+
+    def triple(self, value: Any, where: str, ns: Namespace) -> tuple[Parsed, ...]:
+        """A list of 3 expressions (a vector in some frame's axes)."""
+        if not isinstance(value, list) or len(value) != 3:
+            raise self.fail(where, "expected a list of 3 expressions")
+        return tuple(self.expr(v, f"{where}[{j + 1}]", ns) for j, v in enumerate(value))
+
+    def ints(self, value: Any, where: str, lo: int, hi: int) -> tuple[int, ...]:
+        """A non-empty list of integers in lo..hi (1-based indices)."""
+        if not isinstance(value, list) or not value or not all(type(v) is int and lo <= v <= hi for v in value):
+            raise self.fail(where, f"expected a non-empty list of integers in {lo}..{hi}")
+        return tuple(value)
+
+    def name(self, name: str, where: str, what: str) -> str:
+        """``name`` if it may be declared as a ``what`` (parameter, coefficient)."""
+        try:
+            check_name(name, what)
+        except ParseError as e:
+            raise self.fail(where, str(e)) from None
+        return name
+
+
+# --------------------------------------------------------------------------- exercises
+
+
+def exercise_names() -> list[str]:
+    return sorted(p.stem for p in EXERCISES_DIR.glob("*.toml"))
+
+
+def exercise_path(spec: str) -> Path:
+    """A bundled exercise by name, or a path to an exercise file."""
+    if spec in exercise_names():
+        return EXERCISES_DIR / f"{spec}.toml"
+    path = Path(spec)
+    if path.suffix.lower() == ".toml":
+        return path
+    raise ExerciseError(spec, "exercise", f"not a bundled exercise ({', '.join(exercise_names())}) nor a .toml path")
+
+
+def _parameters(f: ExpressionFields, m: dict[str, Any]) -> dict[str, str]:
+    """[model.parameters]: name -> domain."""
+    params = f.table(m.get("parameters", {}), "model.parameters")
+    for name, dom in params.items():
+        f.name(name, f"model.parameters.{name}", "parameter")
+        if dom not in DOMAINS:
+            raise f.fail(f"model.parameters.{name}", f"domain must be one of {', '.join(DOMAINS)}, got {dom!r}")
+    return params
+
+
+def _link(f: ExpressionFields, raw: Any, w: str, ns: Namespace) -> LinkModel:
+    """One [[model.links]] table: the DH row and, when ``mass`` is given, the inertial data."""
+    lk = f.table(raw, w, {"joint", "a", "alpha", "d", "theta", "mass", "com", "inertia", "name"})
+    if lk.get("joint") not in ("revolute", "prismatic"):
+        raise f.fail(f"{w}.joint", "expected 'revolute' or 'prismatic'")
+    geo = {k: f.expr(lk.get(k, "0"), f"{w}.{k}", ns) for k in ("a", "alpha", "d", "theta")}
+    mass = com = inertia = None
+    if "mass" in lk:
+        mass = f.expr(lk["mass"], f"{w}.mass", ns)
+        com = f.triple(lk.get("com", ["0", "0", "0"]), f"{w}.com", ns)
+        it = f.table(lk.get("inertia", {}), f"{w}.inertia", {"xx", "yy", "zz", "xy", "xz", "yz"})
+        inertia = {k: f.expr(v, f"{w}.inertia.{k}", ns) for k, v in it.items()}
+    return LinkModel(lk["joint"], geo["a"], geo["alpha"], geo["d"], geo["theta"], mass, com, inertia)
+
+
+def _coefficients(f: ExpressionFields, m: dict[str, Any], params: dict[str, str],
+                  ns: Namespace) -> dict[str, Parsed]:
+    """[model.coefficients]: name -> definition in the parameters."""
+    coeffs = {}
+    for name, v in f.table(m.get("coefficients", {}), "model.coefficients").items():
+        f.name(name, f"model.coefficients.{name}", "coefficient")
+        if name in params:
+            raise f.fail(f"model.coefficients.{name}", "a coefficient may not have the name of a parameter")
+        coeffs[name] = f.expr(v, f"model.coefficients.{name}", ns)
+    return coeffs
+
+
+def _model(f: ExpressionFields, raw: dict[str, Any]) -> Model:
+    m = f.table(raw, "model", {"parameters", "links", "robot", "gravity", "coefficients", "instance", "convention",
+                               "from"})
+    if "from" in m:  # the model of another bundled exercise
+        if len(m) != 1:
+            raise f.fail("model.from", "'from' replaces the whole [model] table")
+        name = f.text(m["from"], "model.from")
+        if name not in exercise_names() or name == Path(f.file).stem:
+            raise f.fail("model.from", f"not another bundled exercise ({', '.join(exercise_names())})")
+        return load_exercise(name).model
+    if m.get("convention", "dh") != "dh":
+        raise f.fail("model.convention", "symbolic models are standard DH tables ('dh')")
+    params = _parameters(f, m)
+    ns = Namespace(0, False, tuple(params))
+    if "robot" in m:
+        from cases.catalog import resolve_robot  # the catalogue imports numpy: only when a robot is named
+
+        robot = resolve_robot(f.text(m["robot"], "model.robot"))
+        return Model(dict(params), robot=m["robot"], n_robot=robot.n)
+    raw_links = m.get("links")
+    if not isinstance(raw_links, list) or not raw_links:
+        raise f.fail("model.links", "expected a non-empty list of [[model.links]] tables (or model.robot)")
+    links = [_link(f, lk, f"model.links[{i + 1}]", ns) for i, lk in enumerate(raw_links)]
+    gravity = f.triple(m["gravity"], "model.gravity", ns) if "gravity" in m else None
+    coeffs = _coefficients(f, m, params, ns)
+    instance = f.table(m["instance"], "model.instance", {"robot", "values"}) if "instance" in m else None
+    return Model(dict(params), tuple(links), None, 0, gravity, coeffs, instance)
+
+
+def entry_shape(quantity: str, n: int) -> tuple[int, int]:
+    """(rows, cols) of the whole matrix of ``quantity`` for n joints."""
+    return {"fk": (4, 4), "J": (6, n), "B": (n, n), "B_link": (n, n), "C": (n, n), "c": (n, 1), "g": (n, 1),
+            "T": (1, 1), "U": (1, 1)}[quantity]
+
+
+def _matrix_fields(f: ExpressionFields, e: dict[str, Any], w: str, kind: str, n: int,
+                   model: Model) -> dict[str, Any]:
+    """quantity, rows, cols, link, shape (and skew) of a matrix or factorisation entry."""
+    quantity = e.get("quantity", "C" if kind == "factorisation" else None)
+    if quantity not in QUANTITIES:
+        raise f.fail(f"{w}.quantity", f"expected one of {', '.join(QUANTITIES)}, got {quantity!r}")
+    if quantity != "fk" and quantity != "J" and not model.dynamic:
+        raise f.fail(f"{w}.quantity", f"{quantity} needs inertial data in model.links")
+    r, c = entry_shape(quantity, n)
+    rows = f.ints(e["rows"], f"{w}.rows", 1, r) if "rows" in e else None
+    cols = f.ints(e["cols"], f"{w}.cols", 1, c) if "cols" in e else None
+    link = e.get("link")
+    if quantity == "B_link" and not (type(link) is int and 1 <= link <= n):
+        raise f.fail(f"{w}.link", f"B_link needs link = 1..{n}")
+    kw: dict[str, Any] = {"quantity": quantity, "rows": rows, "cols": cols, "link": link,
+                          "shape": (len(rows) if rows else r, len(cols) if cols else c)}
+    if kind == "factorisation":
+        if type(e.get("skew")) is not bool:
+            raise f.fail(f"{w}.skew", "expected true (B-dot - 2S skew-symmetric) or false")
+        kw["skew"] = e["skew"]
+    return kw
+
+
+def _box(f: ExpressionFields, e: dict[str, Any], w: str, model: Model) -> dict[str, tuple[float, float]]:
+    """The sampling box {coefficient: (low, high)} of a definiteness condition."""
+    box = f.table(e.get("box", {}), f"{w}.box", set(model.coefficients))
+    out = {}
+    for k, v in box.items():
+        if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, int | float) for x in v)
+                and v[0] < v[1]):
+            raise f.fail(f"{w}.box.{k}", "expected [low, high]")
+        out[k] = (float(v[0]), float(v[1]))
+    return out
+
+
+def _condition_fields(f: ExpressionFields, e: dict[str, Any], w: str, n: int, model: Model, space: str,
+                      q_ok: bool) -> dict[str, Any]:
+    """check and, for ``vanish``, the targets (in the physical parameters), else box and require."""
+    check = e.get("check")
+    if check not in CHECKS:
+        raise f.fail(f"{w}.check", f"expected one of {', '.join(CHECKS)}, got {check!r}")
+    kw: dict[str, Any] = {"check": check}
+    if check == "vanish":  # a condition on the physical parameters
+        kw["namespace"] = Namespace(n, q_ok, tuple(model.parameters))
+        t = e.get("targets")
+        if not isinstance(t, list) or not t:
+            raise f.fail(f"{w}.targets", "expected a list of expressions that the condition must make vanish")
+        tns = Namespace(n, False, (*model.parameters, *model.coefficients))
+        kw["targets"] = tuple(f.expr(v, f"{w}.targets[{j + 1}]", tns) for j, v in enumerate(t))
+        return kw
+    if space != "coefficients":
+        raise f.fail(f"{w}.space", f"check = {check!r} works in space = 'coefficients'")
+    kw["box"] = _box(f, e, w, model)
+    if e.get("require", "equivalent") not in ("equivalent", "sufficient"):
+        raise f.fail(f"{w}.require", "expected 'equivalent' or 'sufficient'")
+    kw["require"] = e.get("require", "equivalent")
+    return kw
+
+
+def _entry(f: ExpressionFields, raw: Any, i: int, model: Model, targets: tuple[str, ...]) -> EntrySpec:
+    w = f"entries[{i + 1}]"
+    e = f.table(raw, w, {"key", "kind", "title", "quantity", "rows", "cols", "link", "space", "subs", "check",
+                         "targets", "require", "box", "skew", "count", "depends_on_q"})
+    key = f.text(e.get("key"), f"{w}.key")
+    kind = e.get("kind", "matrix")
+    if kind not in KINDS:
+        raise f.fail(f"{w}.kind", f"expected one of {', '.join(KINDS)}, got {kind!r}")
+    n = model.n
+    space = e.get("space", "physical")
+    if space not in ("physical", "coefficients") or (space == "coefficients" and not model.coefficients):
+        raise f.fail(f"{w}.space", "expected 'physical' or 'coefficients' (the latter needs model.coefficients)")
+    pnames = tuple(model.coefficients) if space == "coefficients" else (*model.parameters, *model.coefficients)
+    q_ok = bool(e.get("depends_on_q", kind not in ("ik_solutions", "condition")))
+    ns = Namespace(n, q_ok, (*pnames, *targets))
+    kw: dict[str, Any] = {"key": key, "kind": kind, "title": str(e.get("title", "")), "space": space, "namespace": ns}
+    if kind in ("matrix", "factorisation"):
+        kw.update(_matrix_fields(f, e, w, kind, n, model))
+    elif kind == "dh_table":
+        kw["shape"] = (n, 4)
+    elif kind == "ik_solutions":
+        count = e.get("count")
+        if not (type(count) is int and 1 <= count <= 16):
+            raise f.fail(f"{w}.count", "expected the number of solutions (1..16)")
+        kw.update(count=count, shape=(count, n))
+    elif kind == "condition":
+        kw.update(_condition_fields(f, e, w, n, model, space, q_ok))
+    if "subs" in e:
+        sns = Namespace(0, False, pnames)
+        subs = f.table(e["subs"], f"{w}.subs", set(pnames))
+        kw["subs"] = {k: f.expr(v, f"{w}.subs.{k}", sns) for k, v in subs.items()}
+    return EntrySpec(**kw)
+
+
+def load_exercise(spec: str | Path) -> Exercise:
+    """Read and validate an exercise (bundled name or path)."""
+    path = spec if isinstance(spec, Path) else exercise_path(spec)
+    raw = read_toml(path, ExerciseError)
+    f = ExpressionFields(str(path), ExerciseError)
+    f.table(raw, "", {"name", "title", "source", "task", "model", "target", "entries"})
+    model = _model(f, raw.get("model", {}))
+    targets: tuple[str, ...] = ()
+    target_rotation = None
+    target_tol = 1e-8
+    if "target" in raw:
+        t = f.table(raw["target"], "target", {"kind", "R", "tolerance"})
+        tol = t.get("tolerance", 1e-8)
+        if not (isinstance(tol, int | float) and 0 < tol < 0.1):
+            raise f.fail("target.tolerance", "expected a number in (0, 0.1) (rad)")
+        target_tol = float(tol)
+        if t.get("kind") != "rotation" or not model.robot:
+            raise f.fail("target.kind", "only kind = 'rotation' (names r11..r33) on a bundled model.robot")
+        targets = tuple(f"r{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3))
+        if "R" in t:
+            R = t["R"]
+            if not (isinstance(R, list) and len(R) == 3 and all(isinstance(r, list) and len(r) == 3 for r in R)
+                    and all(isinstance(x, int | float) for r in R for x in r)):
+                raise f.fail("target.R", "expected a 3 x 3 list of numbers")
+            target_rotation = tuple(tuple(float(x) for x in r) for r in R)
+    raw_entries = raw.get("entries")
+    if not isinstance(raw_entries, list) or not raw_entries:
+        raise f.fail("entries", "expected a non-empty list of [[entries]] tables")
+    entries = tuple(_entry(f, e, i, model, targets) for i, e in enumerate(raw_entries))
+    keys = [e.key for e in entries]
+    if len(set(keys)) != len(keys):
+        raise f.fail("entries", f"duplicate keys in {keys}")
+    return Exercise(str(raw.get("name", path.stem)), str(raw.get("title", "")), str(raw.get("source", "")),
+                    str(raw.get("task", "")), path, model, entries, targets, target_rotation, target_tol)
+

@@ -1,0 +1,71 @@
+"""The sections of index.html besides the property suite's (:mod:`reports.html.properties`).
+
+What disagrees or failed, with the localised causes (:class:`Problems`); the matrix of
+robots x (engine x quantity) coloured by verdict (:class:`Matrix`); the run's settings,
+versions and the command re-running it (:class:`Settings`).
+"""
+
+from __future__ import annotations
+
+import shlex
+from typing import Any
+
+from adapters.registry import REFERENCE
+from reports import tolerances as tp
+from reports.html.model import QUANTITY_ORDER
+from reports.html.section import Section
+
+#: Column headers of the matrix (the full names are in the tooltips and in results.csv).
+SHORT = {q: {"fk_pos": "fk pos", "fk_rot": "fk rot", "static_torque": "statics"}.get(q, q) for q in QUANTITY_ORDER}
+
+
+class Problems(Section):
+    """What disagrees, on which robot, and the localised cause; links to the robot pages."""
+
+    id, title, template = "problems", "What disagrees or failed", "sec_problems.html"
+
+    def visible(self) -> bool:
+        return bool(self.report.problems())
+
+    def context(self) -> dict[str, Any]:
+        return {"problems": self.report.problems()}
+
+
+class Matrix(Section):
+    """Robots x (engine x quantity), coloured by verdict, worst relative error in each cell;
+    per robot the size of the modelling differences."""
+
+    id, title, template = "matrix-section", "Robots \u00d7 quantities \u00d7 engines", "sec_matrix.html"
+
+    def context(self) -> dict[str, Any]:
+        r = self.report
+        rows = []
+        for info in r.robots:
+            verdicts = [r.robot_verdict(info, e) for e in r.engines]
+            rows.append({"info": info, "ok": all(v in (tp.AGREES, tp.NOT_AVAILABLE) for v in verdicts),
+                         "modelling": self._modelling(info.label)})
+        return {"rows": rows, "short": SHORT}
+
+    def _modelling(self, label: str) -> dict[str, Any] | None:
+        """The robot's largest modelling difference, its message listing all of them; None without any."""
+        mod = [c for q in self.report.modelling_quantities if (c := self.report.cell(label, REFERENCE, q))]
+        worst = max(mod, key=lambda c: c["worst_rel_err"] or 0.0, default=None)
+        if worst is None:
+            return None
+        return {**worst, "message": "largest in " + worst["quantity"] + "; " + ", ".join(
+            f"{c['quantity']} {c['worst_rel_err']:.2g}" for c in mod)}
+
+
+class Settings(Section):
+    """The run's settings, tolerance policy, versions and output files, and the command re-running it."""
+
+    id, title, template = "settings", "Settings and versions", "sec_settings.html"
+
+    def context(self) -> dict[str, Any]:
+        s = self.report.settings
+        args = ["robocheck", "run", "--robots", ",".join(r.command_spec for r in self.report.robots),
+                "--engines", ",".join(s["engines"]), "--n", str(s["n_samples"]), "--seed", str(s["seed"]),
+                "--quantities", ",".join(s["quantities"]), "--tol", repr(s["tol"]), "--rotor-model", s["rotor_model"]]
+        if self.report.summary.get("properties"):
+            args += ["--properties", "--properties-profile", self.report.summary["properties"]["profile"]]
+        return {"rerun": shlex.join(args)}

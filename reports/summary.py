@@ -1,0 +1,141 @@
+"""The summary of a run: the matrix robot x engine x quantity and the content of summary.json.
+
+A cell of the matrix gathers the rows of one (robot, engine, quantity): the most severe
+verdict among them (:data:`reports.tolerances.VERDICT_ORDER`), the worst relative error
+and its sample, the numbers of samples, discrepancies and errors, and the first message.
+The summary adds the settings, the package versions, the totals, the robots' notes and
+the tolerance policy; :func:`print_summary` gives its one-line-per-robot-and-engine form.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from adapters.registry import REFERENCE
+from reports import tolerances as tp
+from reports.rows import group_ids
+
+
+def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
+    """One cell per (robot, engine, quantity): worst relative error, verdict, counts."""
+    if not len(df):
+        return []
+    # Column-wise over integer group ids (per-group pandas operations on string columns cost
+    # ~0.5 s per 100k rows): groups in order of first appearance, as groupby(sort=False).
+    gid = group_ids(df, ("robot", "engine", "quantity"))
+    G = int(gid.max()) + 1
+    row = np.arange(len(df))
+    first = np.full(G, len(df))
+    np.minimum.at(first, gid, row)
+    codes, uniques = pd.factorize(df.verdict)  # on a categorical: its codes, no string compared
+    uniques = list(uniques)
+    order = tp.VERDICT_ORDER
+    rank = np.array([order.index(v) if v in order else len(order) for v in uniques])[codes]
+
+    def is_verdict(v: str) -> np.ndarray:
+        return codes == uniques.index(v) if v in uniques else np.zeros(len(df), dtype=bool)
+
+    best = np.full(G, len(tp.VERDICT_ORDER))
+    np.minimum.at(best, gid, rank)
+    rel = pd.to_numeric(df.rel_err, errors="coerce").to_numpy(dtype=float)
+    finite = ~np.isnan(rel)
+    key = np.where(finite, rel, -np.inf)
+    top = np.full(G, -np.inf)
+    np.maximum.at(top, gid, key)
+    at_top = key == top[gid]  # per group: the first row holding its largest rel
+    worst = np.full(G, len(df))
+    np.minimum.at(worst, gid[at_top], row[at_top])
+    has_rel = np.bincount(gid, weights=finite, minlength=G) > 0
+    sample = df["sample"].to_numpy()
+    counts = {name: np.bincount(gid, weights=mask, minlength=G).astype(int) for name, mask in
+              (("samples", sample >= 0), ("discrepancies", is_verdict(tp.DISCREPANCY)),
+               ("errors", is_verdict(tp.ERROR)))}
+    codes, messages = pd.factorize(df.message)  # NaN -> -1
+    messages = list(messages)
+    has_msg = (codes >= 0) & np.array([isinstance(m, str) and m != "" for m in messages] + [False])[codes]
+    msg_row = np.full(G, len(df))
+    np.minimum.at(msg_row, gid[has_msg], row[has_msg])
+    robots, engines, quantities = (df[c].iloc[first].tolist() for c in ("robot", "engine", "quantity"))
+    verdict_of_first = df.verdict.iloc[first].tolist()
+    cells = []
+    for g in range(G):
+        w = worst[g]
+        cells.append({
+            "robot": robots[g], "engine": engines[g], "quantity": quantities[g],
+            "verdict": tp.VERDICT_ORDER[best[g]] if best[g] < len(tp.VERDICT_ORDER) else verdict_of_first[g],
+            "worst_rel_err": float(rel[w]) if has_rel[g] else None,
+            "worst_sample": int(sample[w]) if has_rel[g] else None,
+            "samples": int(counts["samples"][g]),
+            "discrepancies": int(counts["discrepancies"][g]),
+            "errors": int(counts["errors"][g]),
+            "message": messages[codes[msg_row[g]]] if msg_row[g] < len(df) else "",
+        })
+    return cells
+
+
+def build_summary(settings: dict[str, Any], df: pd.DataFrame, notes: list[dict[str, Any]], *, duration: float,
+                  properties: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The content of summary.json for the rows ``df`` and robot ``notes`` of a run with these
+    ``settings`` (``RunSettings.to_json()``), which took ``duration`` s; ``properties``: the
+    property suite's results, kept under ``properties`` when given."""
+    summary = {
+        "settings": settings,
+        "versions": dict(engine_versions()),
+        "duration_s": round(duration, 3),
+        "robots": len(settings["robots"]),
+        "rows": len(df),
+        "discrepancies": int((df.verdict == tp.DISCREPANCY).sum()),
+        "errors": int((df.verdict == tp.ERROR).sum()),
+        "cells": matrix(df),
+        "robot_notes": notes,
+        "policy": {"tol": settings["tol"], "floor": tp.FLOOR,
+                   "qdd": "tol x cond(B) (solved quantity)", "scale": "max |X_ref| over the sweep, floored"},
+    }
+    if properties is not None:
+        summary["properties"] = properties
+    return summary
+
+
+@functools.cache
+def engine_versions() -> dict[str, str]:
+    """Versions of Python and the packages behind the results (read once per process)."""
+    import importlib.metadata as md
+
+    out = {"python": sys.version.split()[0]}
+    for dist in ("robocheck", "numpy", "pin", "mujoco", "pandas"):
+        try:
+            out[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            out[dist] = "not installed"
+    return out
+
+
+def print_summary(summary: dict[str, Any], out: Path) -> None:
+    """A compact terminal summary: one line per robot x engine, worst error and verdict."""
+    cells = [c for c in summary["cells"] if c["engine"] != REFERENCE]
+    by: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for c in cells:
+        by.setdefault((c["robot"], c["engine"]), []).append(c)
+    w = max((len(r) for r, _ in by), default=5)
+    for (robot, engine), cs in by.items():
+        bad = [c["quantity"] for c in cs if c["verdict"] in (tp.DISCREPANCY, tp.ERROR)]
+        worst = max((c["worst_rel_err"] for c in cs if c["worst_rel_err"] is not None
+                     and c["verdict"] != tp.MODELLING), default=None)
+        na = sum(c["verdict"] == tp.NOT_AVAILABLE for c in cs)
+        mark = "ok " if not bad else "BAD"
+        worst_s = f"{worst:.1e}" if worst is not None else "   -   "
+        extra = f"  not available: {na}" if na else ""
+        print(f"{mark} {robot:<{w}}  {engine:<10} worst rel err {worst_s}  "
+              f"{'discrepant: ' + ', '.join(bad) if bad else ''}{extra}")
+    s = summary["settings"]
+    verdict = "all agree" if not summary["discrepancies"] and not summary["errors"] else \
+        f"{summary['discrepancies']} discrepant samples, {summary['errors']} errors"
+    print(f"robocheck run: {summary['robots']} robots x {len(s['engines'])} engines x {len(s['quantities'])} "
+          f"quantities x {s['n_samples']} states (seed {s['seed']}): {verdict}; {summary['duration_s']:.1f} s; "
+          f"report: {out / 'index.html'}")
