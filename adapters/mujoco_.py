@@ -251,7 +251,7 @@ class MujocoEngine(Batchable):
 
     def _coulomb(self, qd: NDArray) -> NDArray:
         """F_s sgn(qd), added by the adapter: MuJoCo's frictionloss is disabled (damping gives F_v qd)."""
-        return self.robot.F_s * np.sign(qd)
+        return self.robot.coulomb_friction(qd)
 
     # -- Engine protocol (per-sample kernels write into ``out``) ------------------------
 

@@ -1,2 +1,4 @@
-"""What gets checked: bundled textbook robots and real URDF robots (and, later, exercises,
-Hypothesis strategies and property checks)."""
+"""What gets checked: the bundled textbook robots and real URDF robots (:mod:`cases.catalog`),
+Hypothesis strategies for random robots (:mod:`cases.strategies`), the property suite
+(:mod:`cases.properties` and its pytest plugin) and the textbook exercises
+(:mod:`cases.exercises`)."""

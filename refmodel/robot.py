@@ -164,7 +164,14 @@ class Robot:
         validated here: callers check its shape at their entry point. N m or N out.
         """
         qd = np.asarray(qd)
-        return self.F_v * qd + self.F_s * np.sign(qd)
+        return self.F_v * qd + self.coulomb_friction(qd)
+
+    def coulomb_friction(self, qd: np.ndarray) -> np.ndarray:
+        """The Coulomb part F_s sgn(qd) of :meth:`friction`, shape (..., n), N m or N.
+
+        For engines that model viscous friction themselves (joint damping) but not this.
+        """
+        return self.F_s * np.sign(np.asarray(qd))
 
     @property
     def armature(self) -> np.ndarray:

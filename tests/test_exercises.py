@@ -50,7 +50,7 @@ def robocheck(*args: str) -> subprocess.CompletedProcess[str]:
 # --------------------------------------------------------------------------- bundled files
 
 
-def test_the_bundled_exercises_cover_the_issue():
+def test_the_bundled_exercises_include_the_seed_exercises():
     assert {"dh_fk_anthropomorphic", "jacobian_planar_3r", "ik_spherical_wrist", "dynamics_deluca_2r",
             "stanford_m11", "deluca_q1", "deluca_q2", "deluca_q3", "deluca_q4"} <= set(EXERCISES)
 

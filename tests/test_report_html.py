@@ -1,4 +1,4 @@
-"""The HTML report of `robocheck run`, opened in headless Chromium (issue 6, acceptance).
+"""The HTML report of `robocheck run`, opened in headless Chromium.
 
 Chromium is driven through chromedriver's W3C WebDriver HTTP API on localhost (urllib, no
 selenium): console messages come from the ``goog:loggingPrefs`` browser log, an alert

@@ -1,4 +1,4 @@
-"""The Hypothesis strategies of cases/strategies.py: valid by construction, accepted by every
+"""The Hypothesis strategies of cases.strategies: valid by construction, accepted by every
 engine, exactly written as robot files, shrinking to the documented simplest robot, and
 validating their arguments."""
 

@@ -157,11 +157,16 @@ def budgeted(fn: Callable[[], T], seconds: float, default: T) -> T:
     if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "setitimer"):
         return default
 
+    running = [True]
+
     def on_alarm(signum: int, frame: FrameType | None) -> None:
-        raise _Timeout
+        if running[0]:
+            raise _Timeout
 
     old = signal.signal(signal.SIGALRM, on_alarm)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    # The alarm repeats every 50 ms after the budget: an exception raised where Python
+    # swallows it (a garbage-collector callback, a __del__) is raised again soon after.
+    signal.setitimer(signal.ITIMER_REAL, seconds, 0.05)
     try:
         return fn()
     except _Timeout:
@@ -169,6 +174,7 @@ def budgeted(fn: Callable[[], T], seconds: float, default: T) -> T:
     except (RecursionError, ValueError, TypeError, ZeroDivisionError, NotImplementedError, AttributeError):
         return default
     finally:
+        running[0] = False
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
 

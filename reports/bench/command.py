@@ -21,7 +21,7 @@ HELP = "time refmodel, Pinocchio and MuJoCo side by side (per configuration, sca
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``robocheck bench``."""
     parser.add_argument("--quick", action="store_true", help="tiny sizes, one repetition: a smoke run (seconds)")
-    parser.add_argument("--n-batch", type=int, default=None, help="configurations per batch (default 10000; quick 200)")
+    parser.add_argument("--n-batch", type=int, default=None, help="configurations per batch (default 10000; quick 100)")
     parser.add_argument("--repeat", type=int, default=None, help="repetitions per timing, minimum kept (default 3)")
     parser.add_argument("--n-single", type=int, default=None,
                         help="configurations for one-at-a-time timings (default n-batch/20, at least 20)")
