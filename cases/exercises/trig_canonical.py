@@ -146,7 +146,7 @@ def is_zero(expr: sp.Expr, qs: Sequence[sp.Symbol]) -> bool | None:
 
 
 class _Timeout(Exception):
-    pass
+    """The time budget of :func:`budgeted` ran out."""
 
 
 def budgeted(fn: Callable[[], T], seconds: float, default: T) -> T:

@@ -29,7 +29,7 @@ def rss(field: str) -> int:
                 if line.startswith(field + ":"):
                     return int(line.split()[1])
     except OSError:
-        pass
+        pass  # no /proc here: the peak from getrusage instead
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
 
 
