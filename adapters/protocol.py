@@ -2,7 +2,14 @@
 
 An engine is built from a :class:`refmodel.robot.Robot` and evaluates quantities at one
 configuration (arrays of shape (n,)). A method an engine cannot provide raises
-``NotImplementedError`` and reports show "not available". Conventions: J = [J_P; J_O]
+``NotImplementedError`` and reports show "not available".
+
+Optional class attributes an engine may declare: ``rotor_models`` (the rotor models it can
+represent, default ``("armature",)``), ``derived`` (method names whose value the adapter
+computes from the engine's other outputs rather than reads from a native call),
+``models_rotor_inertia`` (default True; False for an engine without joint armature
+k_r^2 I_m: robots with rotor inertia get "not available" for the quantities it enters, and
+the property suite checks such an engine on the same robots with that inertia set to 0). Conventions: J = [J_P; J_O]
 of the end-effector origin in base axes; wrench gamma_e = [f_e; mu_e] exerted by the
 end-effector on the environment, base axes, moment about p_e.
 """

@@ -13,11 +13,14 @@ from refmodel.robot import Robot
 #: The engine every other one is compared with: the textbook reference.
 REFERENCE = "refmodel"
 
-#: name -> (module, class, pip extra to install, Python package it needs)
+#: name -> (module, class, pip extra to install (None: a dependency of robocheck itself), Python package it needs)
 BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
     "refmodel": ("adapters.refmodel_", "RefmodelEngine", None, None),
-    "pinocchio": ("adapters.pinocchio_", "PinocchioEngine", "pinocchio", "pinocchio"),
-    "mujoco": ("adapters.mujoco_", "MujocoEngine", "mujoco", "mujoco"),
+    "pinocchio": ("adapters.pinocchio_", "PinocchioEngine", None, "pinocchio"),
+    "mujoco": ("adapters.mujoco_", "MujocoEngine", None, "mujoco"),
+    "drake": ("adapters.drake_", "DrakeEngine", "drake", "pydrake"),
+    "idyntree": ("adapters.idyntree_", "IdyntreeEngine", "idyntree", "idyntree"),
+    "dart": ("adapters.dart_", "DartEngine", "dart", "dartpy"),
 }
 
 
@@ -43,9 +46,8 @@ def engine_factory(spec: str) -> Callable[..., object]:
     if spec in BUILTIN:
         module, attr, extra, pkg = BUILTIN[spec]
         if pkg is not None and importlib.util.find_spec(pkg) is None:
-            raise EngineNotAvailable(
-                f"engine {spec!r} needs the Python package {pkg!r}: pip install 'robocheck[{extra}]'"
-            )
+            how = f"pip install 'robocheck[{extra}]'" if extra else "reinstall robocheck (pip install robocheck)"
+            raise EngineNotAvailable(f"engine {spec!r} needs the Python package {pkg!r}: {how}")
     elif ":" in spec:
         module, attr = spec.split(":", 1)
     else:

@@ -32,6 +32,11 @@ ALL_QUANTITIES = tuple(QUANTITIES)
 ROTOR_SENSITIVE = ("M", "C", "bias", "tau", "qdd", "T")
 
 
+def row_quantities(quantity: str) -> tuple[str, ...]:
+    """The rows' quantities of a protocol quantity: fk gives fk_pos and fk_rot, the others themselves."""
+    return ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
+
+
 @dataclass
 class Evaluation:
     """Values of one quantity over the samples (NaN where a sample failed)."""
@@ -238,7 +243,7 @@ def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: t
     """The rows of one engine's quantity. ``scale_of``: the sweep's scale per (sub-)quantity,
     filled on first use (it depends on the reference only, so engines share it)."""
     scale_of = {} if scale_of is None else scale_of
-    subs = ("fk_pos", "fk_rot") if quantity == "fk" else (quantity,)
+    subs = row_quantities(quantity)
     if ev.values is None or ref.values is None:
         status = ev.status if ev.values is None else ref.status
         msg = ev.message if ev.values is None else f"reference: {ref.message}"

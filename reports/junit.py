@@ -3,7 +3,9 @@
 A discrepancy or an error is a ``<failure>`` whose message names the quantity, the worst
 relative error and, where the harness localised it, the cause (e.g. "link 2 centre of
 mass"); "not available" is ``<skipped>``; modelling differences are passing cases with
-their size in ``system-out``.
+their size in ``system-out``. A quantity the engine's adapter derives from the engine's
+other outputs (summary ``engines``, :func:`reports.summary.engine_traits`) says so in
+``system-out`` and in its failure message: a discrepancy there may be the adapter's.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from typing import Any
 from xml.sax.saxutils import escape, quoteattr
 
 from reports import tolerances as tp
+from reports.summary import DERIVED
 
 
 def _causes(summary: dict[str, Any], robot: str, engine: str) -> str:
@@ -28,6 +31,7 @@ def junit_xml(summary: dict[str, Any]) -> str:
     failures = sum(c["verdict"] in (tp.DISCREPANCY,) for c in cells)
     errors = sum(c["verdict"] == tp.ERROR for c in cells)
     skipped = sum(c["verdict"] == tp.NOT_AVAILABLE for c in cells)
+    derived = {(e, q) for e, t in summary.get("engines", {}).items() for q in t.get("derived", ())}
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<testsuites name="robocheck" tests="{len(cells)}" failures="{failures}" errors="{errors}" '
              f'time="{summary["duration_s"]}">',
@@ -37,12 +41,13 @@ def junit_xml(summary: dict[str, Any]) -> str:
         name = quoteattr(f"{c['quantity']}")
         classname = quoteattr(f"robocheck.{c['robot']}.{c['engine']}")
         worst = "n/a" if c["worst_rel_err"] is None else f"{c['worst_rel_err']:.3e}"
+        is_derived = (c["engine"], c["quantity"]) in derived
         lines.append(f"<testcase classname={classname} name={name}>")
         if c["verdict"] == tp.DISCREPANCY:
             cause = _causes(summary, c["robot"], c["engine"])
             msg = f"{c['quantity']} disagrees with the reference: worst relative error {worst} at sample " \
                   f"{c['worst_sample']} ({c['discrepancies']}/{c['samples']} samples)" + \
-                  (f"; localised: {cause}" if cause else "")
+                  (f"; localised: {cause}" if cause else "") + (f"; {c['quantity']} is {DERIVED}" if is_derived else "")
             lines.append(f"<failure message={quoteattr(msg)} type=\"discrepancy\">{escape(msg)}</failure>")
         elif c["verdict"] == tp.ERROR:
             lines.append(f"<error message={quoteattr(c['message'])} type=\"error\">{escape(c['message'])}</error>")
@@ -51,6 +56,8 @@ def junit_xml(summary: dict[str, Any]) -> str:
         elif c["verdict"] == tp.MODELLING:
             lines.append(f"<system-out>{escape('modelling difference of size ' + worst + ': ' + c['message'])}"
                          "</system-out>")
+        if is_derived:
+            lines.append(f"<system-out>{escape(c['quantity'] + ' is ' + DERIVED)}</system-out>")
         lines.append("</testcase>")
     lines += ["</testsuite>", "</testsuites>", ""]
     return "\n".join(lines)

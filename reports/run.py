@@ -37,7 +37,7 @@ from cases.catalog import bundled_cases, resolve_robot
 from refmodel.errors import RobocheckError
 from refmodel.sampling import sample_states
 from reports import tolerances as tp
-from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot
+from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot, row_quantities
 from reports.parts import (
     Part,
     atomic_write,
@@ -92,7 +92,8 @@ def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples
         resolve_robot(spec)  # bad robot files stop the run before any output (exit 2)
     engines = [e for e in (engines or list(default_engines())) if e != REFERENCE]
     if not engines:
-        raise RobocheckError("--engines: no engine to compare with the reference (install robocheck[engines])")
+        raise RobocheckError("--engines: no engine to compare with the reference "
+                             "(pip install 'robocheck[all-engines]' brings five more)")
     for e in engines:
         engine_factory(e)  # unknown engines / missing packages: exit 2
     quantities = quantities or list(ALL_QUANTITIES)
@@ -167,7 +168,7 @@ def _cond_max(result: Any) -> float | None:
 
 
 def _subquantities(quantities: tuple[str, ...]) -> list[str]:
-    return [s for q in quantities for s in (("fk_pos", "fk_rot") if q == "fk" else (q,))]
+    return [s for q in quantities for s in row_quantities(q)]
 
 
 def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True,

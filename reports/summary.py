@@ -3,8 +3,10 @@
 A cell of the matrix gathers the rows of one (robot, engine, quantity): the most severe
 verdict among them (:data:`reports.tolerances.VERDICT_ORDER`), the worst relative error
 and its sample, the numbers of samples, discrepancies and errors, and the first message.
-The summary adds the settings, the package versions, the totals, the robots' notes and
-the tolerance policy; :func:`print_summary` gives its one-line-per-robot-and-engine form.
+The summary adds the settings, the package versions, what each engine declares about
+itself (:func:`engine_traits`: the quantities its adapter derives, its rotor models, its
+class), the totals, the robots' notes and the tolerance policy; :func:`print_summary`
+gives its one-line-per-robot-and-engine form.
 """
 
 from __future__ import annotations
@@ -17,9 +19,18 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from adapters.registry import REFERENCE
+from adapters.protocol import QUANTITY_METHODS
+from adapters.registry import REFERENCE, engine_factory
 from reports import tolerances as tp
+from reports.crosscheck import row_quantities
 from reports.rows import group_ids
+
+#: The distributions whose versions a summary records (PyPI names): the harness, its numerics, and the
+#: engines' packages, built in or to come ("not installed" when absent).
+VERSIONED = ("robocheck", "numpy", "pin", "mujoco", "pandas", "pybullet", "drake", "idyntree", "dartpy",
+             "roboticstoolbox-python")
+#: What a derived quantity is, in the report's tooltips, the JUnit output and the terminal.
+DERIVED = "derived by the adapter from the engine's other outputs"
 
 
 def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
@@ -87,6 +98,7 @@ def build_summary(settings: dict[str, Any], df: pd.DataFrame, notes: list[dict[s
     summary = {
         "settings": settings,
         "versions": dict(engine_versions()),
+        "engines": {spec: engine_traits(spec) for spec in settings["engines"]},
         "duration_s": round(duration, 3),
         "robots": len(settings["robots"]),
         "rows": len(df),
@@ -108,7 +120,7 @@ def engine_versions() -> dict[str, str]:
     import importlib.metadata as md
 
     out = {"python": sys.version.split()[0]}
-    for dist in ("robocheck", "numpy", "pin", "mujoco", "pandas"):
+    for dist in VERSIONED:
         try:
             out[dist] = md.version(dist)
         except md.PackageNotFoundError:
@@ -116,13 +128,49 @@ def engine_versions() -> dict[str, str]:
     return out
 
 
+def _names(declared: object) -> list[str]:
+    """A declared name or collection of names as a list (anything else: none)."""
+    if isinstance(declared, str):
+        return [declared]
+    try:
+        return [str(x) for x in declared]  # type: ignore[attr-defined]
+    except TypeError:
+        return []
+
+
+def engine_traits(spec: str) -> dict[str, Any]:
+    """What the engine ``spec`` (a name or "module:attribute") declares on its class or factory.
+
+    ``derived``: the rows' quantities (display order of the protocol) whose method the engine
+    lists in ``derived``, computed by the adapter from the engine's other outputs rather than
+    by an engine call of their own (fk stands for fk_pos and fk_rot); ``rotor_models``: the
+    declared ones, or ["armature"] for an engine declaring none (as
+    :func:`adapters.registry.make_engine` takes it); ``class``: the dotted name of the class or
+    factory. A factory without these attributes derives nothing; one that cannot be imported
+    any more has ``class`` None and an ``error``.
+    """
+    try:
+        factory = engine_factory(spec)
+    except Exception as e:  # a summary is written for whatever ran
+        return {"derived": [], "rotor_models": [], "class": None, "error": f"{type(e).__name__}: {e}"}
+    derived = set(_names(getattr(factory, "derived", ())))
+    declared = getattr(factory, "rotor_models", None)
+    name = getattr(factory, "__qualname__", None) or type(factory).__qualname__
+    return {"derived": [s for q, (method, _) in QUANTITY_METHODS.items() if method in derived
+                        for s in row_quantities(q)],
+            "rotor_models": _names(declared) if declared is not None else ["armature"],
+            "class": f"{getattr(factory, '__module__', None) or type(factory).__module__}.{name}"}
+
+
 def print_summary(summary: dict[str, Any], out: Path) -> None:
-    """A compact terminal summary: one line per robot x engine, worst error and verdict."""
+    """A compact terminal summary: one line per robot x engine, worst error and verdict; the
+    quantities the adapters derive; the totals."""
     cells = [c for c in summary["cells"] if c["engine"] != REFERENCE]
     by: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for c in cells:
         by.setdefault((c["robot"], c["engine"]), []).append(c)
     w = max((len(r) for r, _ in by), default=5)
+    we = max((len(e) for _, e in by), default=6)
     for (robot, engine), cs in by.items():
         bad = [c["quantity"] for c in cs if c["verdict"] in (tp.DISCREPANCY, tp.ERROR)]
         worst = max((c["worst_rel_err"] for c in cs if c["worst_rel_err"] is not None
@@ -130,9 +178,12 @@ def print_summary(summary: dict[str, Any], out: Path) -> None:
         na = sum(c["verdict"] == tp.NOT_AVAILABLE for c in cs)
         mark = "ok " if not bad else "BAD"
         worst_s = f"{worst:.1e}" if worst is not None else "   -   "
-        extra = f"  not available: {na}" if na else ""
-        print(f"{mark} {robot:<{w}}  {engine:<10} worst rel err {worst_s}  "
-              f"{'discrepant: ' + ', '.join(bad) if bad else ''}{extra}")
+        tail = "  ".join(t for t in ("discrepant: " + ", ".join(bad) if bad else "",
+                                     f"not available: {na}" if na else "") if t)
+        print(f"{mark} {robot:<{w}}  {engine:<{we}}  worst rel err {worst_s}  {tail}".rstrip())
+    derived = [f"{e} ({', '.join(t['derived'])})" for e, t in summary.get("engines", {}).items() if t.get("derived")]
+    if derived:
+        print(f"{DERIVED}: {'; '.join(derived)}")
     s = summary["settings"]
     verdict = "all agree" if not summary["discrepancies"] and not summary["errors"] else \
         f"{summary['discrepancies']} discrepant samples, {summary['errors']} errors"

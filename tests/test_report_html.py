@@ -144,6 +144,12 @@ def open_clean(browser: Browser, page: Path) -> None:
     assert not problems, problems
 
 
+#: The matrix's visible rows per robot group, [[robot, rows], ...] in page order (JavaScript).
+VISIBLE_ROBOT_ROWS = ("[...document.querySelectorAll('#matrix tbody.robot-group')]"
+                      ".filter(g => g.getClientRects().length)"
+                      ".map(g => [g.dataset.robot, [...g.rows].filter(r => r.getClientRects().length).length])")
+
+
 # ------------------------------------------------------------------------- runs shared by the tests
 
 @pytest.fixture(scope="module")
@@ -207,14 +213,15 @@ def test_report_opens_in_chromium_without_console_errors(browser, good_run, tmp_
     rect = browser.js("const m = document.getElementById('matrix'); if (!m) return null;"
                       "const r = m.getBoundingClientRect(); return [r.width, r.height];")
     assert rect is not None and rect[0] > 300 and rect[1] > 50, rect
-    assert browser.js("return document.querySelectorAll('#matrix tbody tr').length") == 4
+    # one row per robot x engine (pinocchio, mujoco), a robot's rows one tbody
+    assert browser.js("return document.querySelectorAll('#matrix tbody tr').length") == 4 * 2
+    assert browser.js("return document.querySelectorAll('#matrix tbody.robot-group').length") == 4
     assert browser.js("return document.getElementById('headline').className") == "headline ok"
     assert browser.js("return document.querySelectorAll('#matrix td.bad').length") == 0
     assert browser.js("return document.querySelectorAll('#matrix td.mod').length") >= 1  # rotor modelling column
-    # JavaScript enhancements ran: the robot filter hides rows
+    # JavaScript enhancements ran: the robot filter hides robots with all their engines' rows
     assert browser.js("const i = document.querySelector('.filters input[type=search]'); i.value = 'ur';"
-                      "i.dispatchEvent(new Event('input'));"
-                      "return [...document.querySelectorAll('#matrix tbody tr')].filter(r => !r.hidden).length") == 1
+                      "i.dispatchEvent(new Event('input')); return " + VISIBLE_ROBOT_ROWS) == [["ur5", 2]]
     browser.js("const i = document.querySelector('.filters input[type=search]'); i.value = '';"
                "i.dispatchEvent(new Event('input'))")
     shot = browser.screenshot(tmp_path / "index.png")
@@ -239,8 +246,11 @@ def test_report_is_offline_and_readable_without_javascript(good_run):
     for asset in ("report.css", "report.js"):
         assert (good_run / asset).is_file()
     # the matrix and its numbers are in the HTML itself (the script only adds filtering and sorting)
-    table = html[html.index('<table class="matrix" id="matrix">'):]
-    assert table.count("<tr class=\"row-ok\">") == 4 and "e-1" in table
+    table = html[html.index('<table class="matrix by-engine" id="matrix">'):]
+    assert table.count("<tr class=\"row-ok\">") == 4 * 2 and "e-1" in table  # robots x engines
+    assert table.count('<tbody class="robot-group robot-ok"') == 4
+    # mujoco's C is derived by its adapter: marked in each robot's mujoco row, and in the legend
+    assert table.count('<sup class="drv"') == 4 and "derived by the adapter from the engine" in html
     page = (good_run / "robot-puma560.html").read_text()
     assert "<svg" in page and "robocheck eval puma560 --engine" in page
     assert not re.search(r"""(src|href)=["']?(https?:)?//""", page)
@@ -490,3 +500,80 @@ def test_a_robot_that_could_not_be_checked_is_an_error_row_of_the_report(good_ru
     assert 'class="headline err"' in index and "could not be checked: ValueError: &lt;broken&gt; &amp; gone" in index
     page = (out / "robot-gone.html").read_text()
     assert "ValueError: &lt;broken&gt; &amp; gone" in page and "<svg" not in page
+
+
+# ------------------------------------------------------------------------- seven engines
+
+@pytest.fixture(scope="module")
+def seven_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, subprocess.CompletedProcess[str]]:
+    """A run with seven engines: the two built in and five test-only ones under other names
+    (tests/layout_engines.py: the reference or Pinocchio behind long "module:attribute" names)."""
+    from layout_engines import SPECS
+
+    out = tmp_path_factory.mktemp("seven") / "rep"
+    r = robocheck("run", "--robots", "planar_2r_rotors,puma560,stanford_arm,ur5", "--engines",
+                  ",".join(("pinocchio", "mujoco", *SPECS)), "--n", "8", "--out", str(out))
+    assert r.returncode == 0, r.stdout + r.stderr
+    return out, r
+
+
+def test_seven_engines_in_the_html_summary_terminal_and_junit(seven_run):
+    from layout_engines import SPECS
+
+    out, r = seven_run
+    derived, no_statics = "layout_engines:RefmodelWithCoriolisFromBias", "layout_engines:RefmodelWithoutStatics"
+    html = (out / "index.html").read_text()
+    table = html[html.index('<table class="matrix by-engine" id="matrix">'):html.index("</table>")]
+    assert table.count('<tr class="row-ok">') == 4 * 7 and table.count('<tbody class="robot-group') == 4
+    assert table.count('rowspan="7"') == 4 * 2  # per robot: its name and its rotor model difference
+    assert table.count('<td class="ok derived"') == 4 * 2  # C of mujoco and of the engine deriving it
+    assert table.count("leaves out J^T gamma") == 4  # the not-available cells carry the reason as tooltip
+    engines = json.loads((out / "summary.json").read_text())["engines"]
+    assert list(engines) == ["pinocchio", "mujoco", *SPECS]
+    assert engines["mujoco"] == {"derived": ["C"], "rotor_models": ["armature"],
+                                 "class": "adapters.mujoco_.MujocoEngine"}
+    assert engines[derived]["derived"] == ["C"] and engines[no_statics]["derived"] == []
+    page = (out / "robot-puma560.html").read_text()
+    verdicts = page[page.index('<section id="verdicts">'):page.index("</section>")]
+    assert "static_torque: not available &mdash; static_torque: this test engine leaves out J^T gamma" in verdicts
+    assert "C<sup" in verdicts and "derived by the adapter from the engine&#39;s other outputs" in verdicts
+    # the terminal: one line per robot x engine, the columns aligned whatever the engines' names
+    lines = [ln for ln in r.stdout.splitlines() if ln.startswith(("ok ", "BAD"))]
+    assert len(lines) == 4 * 7 and len({ln.index("worst rel err") for ln in lines}) == 1
+    assert f"{derived} (C)" in r.stdout and "mujoco (C)" in r.stdout
+    junit = (out / "junit.xml").read_text()
+    assert junit.count("<system-out>C is derived by the adapter") == 4 * 2
+    assert junit.count(f'classname="robocheck.ur5.{no_statics}"') == 12
+
+
+@needs_chromium
+def test_seven_engine_matrix_fits_1400px_and_keeps_robots_together(browser, seven_run, tmp_path):
+    out, _ = seven_run
+    open_clean(browser, out / "index.html")
+    fit = browser.js("const w = document.querySelector('.matrix-wrap'); return [w.scrollWidth, w.clientWidth,"
+                     "document.documentElement.scrollWidth, window.innerWidth]")
+    assert fit[0] <= fit[1] + 2 and fit[2] <= fit[3], fit  # no horizontal overflow, neither of the matrix nor the page
+    robots = ["planar_2r_rotors", "puma560", "stanford_arm", "ur5"]
+    assert browser.js("return " + VISIBLE_ROBOT_ROWS) == [[name, 7] for name in robots]
+    # every cell of a column is as wide as its header: the 12 quantities have room for their numbers
+    assert browser.js("return [...document.querySelectorAll('#matrix td[data-q]')].every(td => td.scrollWidth <= "
+                      "td.clientWidth + 1)")
+    browser.screenshot(tmp_path / "seven-engines-index.png")
+    # sorting by a column moves whole robots (their engine rows together, in the run's order)
+    order = browser.js("document.querySelector('#matrix th[data-q=M]').click(); return " + VISIBLE_ROBOT_ROWS)
+    worst_m = browser.js("return Object.fromEntries([...document.querySelectorAll('#matrix tbody.robot-group')].map("
+                         "g => [g.dataset.robot, Math.max(...[...g.querySelectorAll('td[data-q=M]')].map("
+                         "td => Number(td.dataset.v)))]))")
+    assert [n for n, _ in order] == sorted(robots, key=lambda n: -worst_m[n]) and {k for _, k in order} == {7}
+    engines_of = "return [...document.querySelectorAll('#matrix tbody.robot-group')].map(g => [...g.rows].map(" \
+                 "r => r.querySelector('th.engine').title))"
+    assert all(e == browser.js(engines_of)[0] for e in browser.js(engines_of))
+    browser.js("document.querySelector('#matrix th[data-q=M]').click()")  # a second click: the run's order again
+    assert [n for n, _ in browser.js("return " + VISIBLE_ROBOT_ROWS)] == robots
+    # only robots with problems: none here
+    assert browser.js("const c = document.querySelector('.filters input[type=checkbox]'); c.click(); return "
+                      + VISIBLE_ROBOT_ROWS) == []
+    open_clean(browser, out / "robot-puma560.html")
+    text = browser.js("return document.getElementById('verdicts').innerText")
+    assert "leaves out J^T gamma" in text  # the reason of "not available" is on the page, not only in a tooltip
+    browser.screenshot(tmp_path / "seven-engines-puma560.png")

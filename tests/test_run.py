@@ -142,3 +142,20 @@ def test_matrix_group_ids_number_groups_as_pandas_groupby():
     expected = df.groupby(["robot", "engine", "quantity"], sort=False).ngroup().to_numpy()
     assert (group_ids(df, ("robot", "engine", "quantity")) == expected).all()
     assert (group_ids(df.astype("category"), ("robot", "engine", "quantity")) == expected).all()
+
+
+def test_engine_traits_name_what_an_engine_derives_for_any_factory():
+    """summary.json's ``engines``: the derived quantities (method names mapped to the rows'
+    quantities), the rotor models and the class, for built-in and module:attribute engines, and
+    for a factory that declares nothing."""
+    from reports.summary import engine_traits
+
+    assert engine_traits("mujoco") == {"derived": ["C"], "rotor_models": ["armature"],
+                                       "class": "adapters.mujoco_.MujocoEngine"}
+    assert engine_traits("pinocchio")["derived"] == []
+    # tests/ is on the path of the tests (faulty_engine.py, layout_engines.py)
+    assert engine_traits("layout_engines:RefmodelWithCoriolisFromBias")["derived"] == ["C"]
+    assert engine_traits("layout_engines:plain_factory") == {
+        "derived": [], "rotor_models": ["armature"], "class": "layout_engines.plain_factory"}
+    gone = engine_traits("no_such_module_here:Engine")
+    assert gone["class"] is None and "no_such_module_here" in gone["error"]

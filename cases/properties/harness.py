@@ -25,7 +25,7 @@ import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from adapters.registry import make_engine
+from adapters.registry import engine_factory, make_engine
 from cases.properties import checks
 from cases.properties.checks import Comparison, Context, ProtocolViolation
 from cases.properties.counterexamples import write_counterexample
@@ -156,6 +156,18 @@ def _evaluate(prop: Property, spec: str, case: Case) -> tuple[Context, list[Comp
         return ctx, [Comparison(f"engine protocol: {e}", np.nan, 0.0)]
 
 
+def representable(case: Case, spec: str) -> Case:
+    """The example as engine ``spec`` can represent it: for an engine that declares
+    ``models_rotor_inertia = False`` (no joint armature, adapters.protocol) the rotors'
+    inertia I_m is set to 0, rotor masses and everything else kept. Applied to the drawn
+    example, so every engine is checked on the same draws and nothing is filtered."""
+    if getattr(engine_factory(spec), "models_rotor_inertia", True) or not case.robot.armature.any():
+        return case
+    from cases.properties.variants import without_rotor_inertia
+
+    return Case(without_rotor_inertia(case.robot), case.state, case.extras)
+
+
 def keep_joints(case: Case, keep: tuple[int, ...]) -> Case:
     """The example with only the joints ``keep`` (0-based, in order): their DH rows, link data
     and state entries (same base, tool, gravity and wrench); q_1 of the extras kept within
@@ -229,7 +241,8 @@ def search_smaller(prop: Property, spec: str, n: int) -> Case | None:
                       phases=[Phase.generate, Phase.shrink], suppress_health_check=list(HealthCheck))
     for k in range(1, n):
         try:
-            return find(_cases(prop, k), lambda c: _fails(prop, spec, c), settings=search)
+            return find(_cases(prop, k).map(lambda c: representable(c, spec)), lambda c: _fails(prop, spec, c),
+                        settings=search)
         except NoSuchExample:
             continue
         except Exception:  # e.g. FailedHealthCheck(nested_given) under a profile that does not suppress it
@@ -258,6 +271,7 @@ def run(name: str, spec: str, case: Case) -> None:
     """
     prop = PROPERTIES[name]
     EXAMPLES[(name, spec)] += 1
+    case = representable(case, spec)
     try:
         ctx, comparisons = _evaluate(prop, spec, case)
     except NotImplementedError as e:

@@ -1,4 +1,5 @@
-"""Robots derived from a generated robot for the invariance properties (same DH table)."""
+"""Robots derived from a generated robot (same DH table): for the invariance properties, and
+as an engine with fewer features can represent them."""
 
 from __future__ import annotations
 
@@ -39,3 +40,15 @@ def rotated_about_gravity(robot: Robot, psi: float) -> Robot:
     return robot_from_dh(robot.name, list(robot.dh), link_specs(robot), convention=robot.convention,  # type: ignore[arg-type]
                          gravity=robot.gravity, base=base, tool=robot.tool_xyz_rpy, source=robot.source,
                          kinematics_only=robot.kinematics_only)
+
+
+def without_rotor_inertia(robot: Robot) -> Robot:
+    """The robot with every rotor's inertia I_m set to 0 (masses and gear ratios kept): what
+    an engine without joint armature can represent. Needs a DH/MDH robot."""
+    if not robot.armature.any():
+        return robot
+    specs = [dataclasses.replace(s, rotor=dataclasses.replace(s.rotor, inertia=0.0) if s.rotor else None)
+             for s in link_specs(robot)]
+    return robot_from_dh(robot.name, robot.dh, specs, convention=robot.convention,  # type: ignore[arg-type]
+                         gravity=robot.gravity, base=robot.base_xyz_rpy, tool=robot.tool_xyz_rpy,
+                         source=robot.source)

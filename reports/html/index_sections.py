@@ -1,7 +1,7 @@
 """The sections of index.html besides the property suite's (:mod:`reports.html.properties`).
 
 What disagrees or failed, with the localised causes (:class:`Problems`); the matrix of
-robots x (engine x quantity) coloured by verdict (:class:`Matrix`); the run's settings,
+(robot x engine) rows by quantity columns, coloured by verdict (:class:`Matrix`); the run's settings,
 versions and the command re-running it (:class:`Settings`).
 """
 
@@ -32,17 +32,19 @@ class Problems(Section):
 
 
 class Matrix(Section):
-    """Robots x (engine x quantity), coloured by verdict, worst relative error in each cell;
-    per robot the size of the modelling differences."""
+    """One row per robot x engine, the quantities as columns, coloured by verdict, the worst
+    relative error in each cell; a robot's rows are one ``<tbody>`` (its name spanning them)
+    with the size of its modelling differences."""
 
-    id, title, template = "matrix-section", "Robots \u00d7 quantities \u00d7 engines", "sec_matrix.html"
+    id, title, template = "matrix-section", "Robots \u00d7 engines \u00d7 quantities", "sec_matrix.html"
 
     def context(self) -> dict[str, Any]:
         r = self.report
         rows = []
         for info in r.robots:
-            verdicts = [r.robot_verdict(info, e) for e in r.engines]
-            rows.append({"info": info, "ok": all(v in (tp.AGREES, tp.NOT_AVAILABLE) for v in verdicts),
+            engines = [{"name": e, "index": i, "ok": r.robot_verdict(info, e) in (tp.AGREES, tp.NOT_AVAILABLE)}
+                       for i, e in enumerate(r.engines)]
+            rows.append({"info": info, "ok": all(e["ok"] for e in engines), "engines": engines,
                          "modelling": self._modelling(info.label)})
         return {"rows": rows, "short": SHORT}
 

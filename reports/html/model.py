@@ -3,7 +3,8 @@
 :func:`build_report` turns the rows (``results.csv``) and the summary of
 :func:`reports.run.assemble` into one :class:`Report`: the robots (:class:`RobotInfo`, with
 their page names and notes), the engines and quantities in display order, the verdict grid
-(robot, engine, quantity) and the quantities with modelling differences. Sections read it;
+(robot, engine, quantity), the quantities with modelling differences and the (engine,
+quantity) pairs an engine's adapter derives (the summary's ``engines``). Sections read it;
 it knows nothing of templates.
 """
 
@@ -63,6 +64,8 @@ class Report:
     quantities: list[str]
     grid: dict[tuple[str, str, str], dict[str, Any]]
     modelling_quantities: list[str]
+    #: (engine, quantity) computed by the engine's adapter from the engine's other outputs
+    derived: frozenset[tuple[str, str]] = frozenset()
     generated: str = field(default_factory=lambda: dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC"))
     _sample_rows: dict[str, dict[tuple[str, str], pd.DataFrame]] = field(default_factory=dict, repr=False)
     _states: dict[str, Any] = field(default_factory=dict, repr=False)
@@ -92,6 +95,10 @@ class Report:
     def cell(self, robot: str, engine: str, quantity: str) -> dict[str, Any] | None:
         """The summary's cell of (robot, engine, quantity), None when it was not checked."""
         return self.grid.get((robot, engine, quantity))
+
+    def is_derived(self, engine: str, quantity: str) -> bool:
+        """Whether the adapter of ``engine`` derives ``quantity`` from the engine's other outputs."""
+        return (engine, quantity) in self.derived
 
     def problems(self) -> list[dict[str, Any]]:
         """One entry per (robot, engine) with discrepant or failed cells, with the localised causes."""
@@ -178,5 +185,7 @@ def build_report(out: Path, df: pd.DataFrame, summary: dict[str, Any]) -> Report
     grid = {(c["robot"], c["engine"], c["quantity"]): c for c in cells}
     modelling = [q for q in QUANTITY_ORDER if any(c["quantity"] == q and c["verdict"] == tp.MODELLING
                                                   for c in cells)]
+    derived = frozenset((e, q) for e, traits in summary.get("engines", {}).items()
+                        for q in traits.get("derived", ()))
     return Report(out, df, summary, robots, [e for e in engines if e != REFERENCE],
-                  [q for q in QUANTITY_ORDER if q in present], grid, modelling)
+                  [q for q in QUANTITY_ORDER if q in present], grid, modelling, derived)

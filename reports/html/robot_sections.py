@@ -62,14 +62,23 @@ class RobotSection(Section):
 
 
 class Verdicts(RobotSection):
-    """This robot's line of the matrix, one row per engine."""
+    """This robot's rows of the matrix, one per engine; what the adapters derive and why a
+    quantity is not available."""
 
     id, title, template = "verdicts", "Verdicts", "sec_robot_verdicts.html"
 
     def context(self) -> dict[str, Any]:
-        label = self.robot.label
+        r, label = self.report, self.robot.label
+        derived = {e: qs for e in r.engines if (qs := [q for q in r.quantities if r.is_derived(e, q)])}
+        unavailable: dict[tuple[str, str], list[str]] = {}  # (engine, reason) -> quantities
+        for e in r.engines:
+            for q in r.quantities:
+                if (c := r.cell(label, e, q)) and c["verdict"] == tp.NOT_AVAILABLE:
+                    unavailable.setdefault((e, c["message"] or "not available"), []).append(q)
         return {"has_rows": not self.robot.notes.get("error"),
-                "has_modelling": any(self.report.cell(label, REFERENCE, q) for q in self.report.modelling_quantities)}
+                "has_modelling": any(r.cell(label, REFERENCE, q) for q in r.modelling_quantities),
+                "derived": derived,
+                "unavailable": [{"engine": e, "reason": m, "quantities": qs} for (e, m), qs in unavailable.items()]}
 
 
 class Localisation(RobotSection):
@@ -105,7 +114,8 @@ class Distributions(RobotSection):
     def context(self) -> dict[str, Any]:
         plots = []
         for engine in self.report.engines:
-            strips = [_strip(q, g) for q in self.report.quantities if len(g := self.rows_of(engine, q))]
+            strips = [_strip(f"{q} (derived)" if self.report.is_derived(engine, q) else q, g)
+                      for q in self.report.quantities if len(g := self.rows_of(engine, q))]
             if strips:
                 plots.append({"engine": engine, "svg": error_strips(
                     strips, title=f"{self.robot.label}: {engine} vs reference, relative error per quantity")})
@@ -140,7 +150,8 @@ class WorstSamples(RobotSection):
                     continue
                 i = rel.idxmax()
                 k = int(g.loc[i, "sample"])
-                entries.append({"quantity": q, "sample": k, "rel_err": float(rel[i]),
+                entries.append({"quantity": q, "derived": self.report.is_derived(engine, q), "sample": k,
+                                "rel_err": float(rel[i]),
                                 "abs_err": float(g.loc[i, "abs_err"]), "tol": float(g.loc[i, "tol"]),
                                 "verdict": g.loc[i, "verdict"], "bad": int((g.verdict == tp.DISCREPANCY).sum()),
                                 "n": len(g), "state": self._state(k, q),

@@ -14,6 +14,7 @@ import jinja2
 
 from adapters.registry import REFERENCE
 from reports import tolerances as tp
+from reports.summary import DERIVED
 
 #: The folder of the templates and the assets.
 TEMPLATES = Path(__file__).parent / "templates"
@@ -47,4 +48,5 @@ def environment() -> jinja2.Environment:
     env.filters["sci"] = sci
     env.globals["css"] = CSS_CLASS
     env.globals["reference"] = REFERENCE
+    env.globals["derived_note"] = DERIVED
     return env

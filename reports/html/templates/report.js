@@ -1,15 +1,16 @@
 // robocheck report: optional enhancements. Every page reads fully without this script.
-// - the matrix: a robot filter, "only rows with problems", click a column header to sort by it;
+// - the matrix: a robot filter, "only robots with problems", click a column header to sort the robots by it;
 // - copy buttons on commands;
 // - robot pages: the "reproduce any row" form, built from the states embedded in the page.
 "use strict";
 
 (function () {
+  // The index's matrix has one <tbody> per robot (one row per engine, the robot's name spanning them):
+  // filtering and sorting move whole robots, so that a robot's engines stay together in the run's order.
   function matrixControls() {
     const table = document.querySelector("body.index-page table#matrix");
     if (!table) return;
-    const body = table.tBodies[0];
-    const rows = Array.from(body.rows);
+    const groups = Array.from(table.tBodies);
     const bar = document.createElement("div");
     bar.className = "filters";
     const search = document.createElement("input");
@@ -28,40 +29,47 @@
     function apply() {
       const needle = search.value.trim().toLowerCase();
       let shown = 0;
-      for (const row of rows) {
-        const name = row.cells[0].textContent.toLowerCase();
-        const visible = (!needle || name.includes(needle)) && (!only.checked || row.classList.contains("row-bad"));
-        row.hidden = !visible;
+      for (const group of groups) {
+        const name = (group.dataset.robot || "").toLowerCase();
+        const visible = (!needle || name.includes(needle)) && (!only.checked || group.classList.contains("robot-bad"));
+        group.hidden = !visible;
         if (visible) shown += 1;
       }
-      count.textContent = shown + " of " + rows.length + " robots shown";
+      count.textContent = shown + " of " + groups.length + " robots shown";
     }
     search.addEventListener("input", apply);
     only.addEventListener("change", apply);
     apply();
 
+    // a robot's key in a column: its name, or the largest value over its engines' cells of that column
+    // (a robot that could not be checked has none and sorts first)
+    function key(group, q) {
+      if (q === "robot") return (group.dataset.robot || "").toLowerCase();
+      let best = -Infinity;
+      let found = false;
+      for (const td of group.querySelectorAll("td[data-q]")) {
+        if (td.dataset.q !== q) continue;
+        const v = Number(td.dataset.v);
+        if (Number.isFinite(v)) { best = Math.max(best, v); found = true; }
+      }
+      return found ? best : Infinity;
+    }
+
     let sortedBy = null;
     for (const th of table.tHead.querySelectorAll("th.sortable")) {
-      th.title = (th.title ? th.title + " \u2014 " : "") + "click to sort";
+      th.title = (th.title ? th.title + " \u2014 " : "") + "click to sort the robots";
       th.addEventListener("click", function () {
-        const col = Number(th.dataset.col);
-        const key = function (row) {
-          const cell = row.children[col];
-          if (col === 0) return row.cells[0].textContent.toLowerCase();
-          if (!cell) return Infinity; // a robot that could not be checked
-          const v = Number(cell.dataset.v);
-          return Number.isFinite(v) ? v : Infinity;
-        };
+        const q = th.dataset.q;
         const reset = sortedBy === th;
-        const order = reset ? rows.slice() : rows.slice().sort(function (a, b) {
-          const ka = key(a), kb = key(b);
-          if (col === 0) return ka < kb ? -1 : ka > kb ? 1 : 0;
-          return kb - ka;
+        const order = reset ? groups.slice() : groups.slice().sort(function (a, b) {
+          const ka = key(a, q), kb = key(b, q);
+          if (q === "robot") return ka < kb ? -1 : ka > kb ? 1 : 0;
+          return kb === ka ? 0 : kb > ka ? 1 : -1;
         });
         for (const h of table.tHead.querySelectorAll("th.sorted-desc")) h.classList.remove("sorted-desc");
         sortedBy = reset ? null : th;
         if (!reset) th.classList.add("sorted-desc");
-        for (const row of order) body.appendChild(row);
+        for (const group of order) table.appendChild(group);
       });
     }
   }
