@@ -116,8 +116,8 @@ from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
+from refmodel.inertia import principal_axes
 from refmodel.robot import Inertial, Robot
-from refmodel.validation import REL_TOL
 
 _Z = np.array([0.0, 0.0, 1.0])
 
@@ -162,11 +162,9 @@ def spatial_inertia(inertial: Inertial) -> tuple[SpatialInertia, float]:
     try:
         return SpatialInertia.MakeFromCentralInertia(m, c, _rotational_inertia(I)), 0.0
     except RuntimeError:
-        w, V = np.linalg.eigh(I)  # ascending: w[2] is the only moment that can break A + B >= C
-        if not (w[0] + w[1] < w[2] <= (w[0] + w[1]) / (1 - REL_TOL)):
+        w, V, change = principal_axes(I)
+        if change == 0.0:
             raise
-        change = float((w[2] - w[0] - w[1]) / w[2])
-        w[2] = w[0] + w[1]
         I = V @ np.diag(w) @ V.T
         return SpatialInertia.MakeFromCentralInertia(m, c, _rotational_inertia(0.5 * (I + I.T))), change
 

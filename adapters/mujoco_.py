@@ -67,9 +67,8 @@ from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
-from refmodel.inertia import steiner, transform
+from refmodel.inertia import principal_axes, steiner, transform
 from refmodel.robot import Inertial, Robot
-from refmodel.validation import REL_TOL
 
 #: Flags that keep the model a pure rigid-body chain: no contacts, no limit or friction
 #: constraints, no equality constraints, no actuation.
@@ -99,28 +98,6 @@ def _quat(R: NDArray) -> NDArray:
 def _placeholder(inertial: Inertial) -> Inertial:
     """Stand-in for a massless body (1 kg, 1 kg m^2 about the same centre): kinematics only."""
     return Inertial(1.0, np.asarray(inertial.com, dtype=float), np.eye(3))
-
-
-def principal_axes(I: ArrayLike) -> tuple[NDArray, NDArray, float]:
-    """Principal moments (3,) and axes R_BI (3, 3), det +1, of a tensor: I = R_BI diag(moments) R_BI^T.
-
-    MuJoCo's compiler checks the triangle inequality A + B >= C without slack, while
-    refmodel accepts a relative slack of :data:`refmodel.validation.REL_TOL` (a thin rod or
-    flat plate on the limit, rounded in the file or by the eigendecomposition). A largest
-    moment exceeding the sum of the other two by at most that slack is set to that sum;
-    the third value returned is the relative change (0 almost always). Larger violations
-    are left for MuJoCo to reject.
-    """
-    w, V = np.linalg.eigh(0.5 * (np.asarray(I, dtype=float) + np.asarray(I, dtype=float).T))
-    if np.linalg.det(V) < 0:
-        V[:, 0] = -V[:, 0]
-    # eigh sorts ascending: w[2] is the largest moment, the only one that can break A + B >= C
-    s = w[0] + w[1]
-    change = 0.0
-    if s < w[2] and s >= w[2] * (1 - REL_TOL):  # the slack of refmodel.validation.check_inertial
-        change = float((w[2] - s) / w[2])
-        w[2] = s
-    return w, V, change
 
 
 def build_spec(robot: Robot, inertials: list[Inertial] | None = None) -> mujoco.MjSpec:

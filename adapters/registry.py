@@ -18,6 +18,7 @@ BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
     "refmodel": ("adapters.refmodel_", "RefmodelEngine", None, None),
     "pinocchio": ("adapters.pinocchio_", "PinocchioEngine", None, "pinocchio"),
     "mujoco": ("adapters.mujoco_", "MujocoEngine", None, "mujoco"),
+    "pybullet": ("adapters.pybullet_", "PybulletEngine", "pybullet", "pybullet"),
     "drake": ("adapters.drake_", "DrakeEngine", "drake", "pydrake"),
     "idyntree": ("adapters.idyntree_", "IdyntreeEngine", "idyntree", "idyntree"),
     "dart": ("adapters.dart_", "DartEngine", "dart", "dartpy"),

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from refmodel._arrays import as_batch
 from refmodel.robot import Inertial
+from refmodel.validation import REL_TOL
 
 
 def steiner(m: ArrayLike, d: ArrayLike) -> NDArray:
@@ -75,3 +76,29 @@ def combine(inertials_with_poses: Iterable[tuple[Inertial, ArrayLike]]) -> Inert
     com = (m @ c) / M if M != 0 else np.zeros(3)
     I = sum((p.inertia for p in parts), np.zeros((3, 3))) + steiner(m, c - com).sum(axis=0)
     return Inertial(M, com, 0.5 * (I + I.T))
+
+
+def principal_axes(I: ArrayLike) -> tuple[NDArray, NDArray, float]:
+    """Principal moments (3,) ascending and axes R (3, 3), det +1, of a tensor about the
+    centre of mass: I = R diag(moments) R^T (Siciliano 7.2.1, principal axes of inertia).
+
+    Engines check the triangle inequality A + B >= C of the principal moments without
+    slack, while refmodel accepts a relative slack of :data:`refmodel.validation.REL_TOL`
+    (a thin rod or flat plate on the limit, rounded in the file or by the
+    eigendecomposition). A largest moment beyond the sum of the other two by at most that
+    slack is set to that sum, and a rod's zero moment rounded below zero is set to 0; the
+    third value returned is the relative change of the largest moment (0 almost always).
+    Larger violations are returned unchanged, for the engine to refuse.
+    """
+    S = np.asarray(I, dtype=float)
+    w, V = np.linalg.eigh(0.5 * (S + S.T))
+    if np.linalg.det(V) < 0:
+        V[:, 0] = -V[:, 0]
+    if -REL_TOL * w[2] <= w[0] < 0:
+        w[0] = 0.0
+    s = w[0] + w[1]
+    change = 0.0
+    if s < w[2] and s >= w[2] * (1 - REL_TOL):
+        change = float((w[2] - s) / w[2])
+        w[2] = s
+    return w, V, change

@@ -9,8 +9,9 @@ motion. Link j's inertial data hangs on body j through the link frame F_j:
     <inertial> origin = F_j @ Tr(c_j) (position F_j c_j, rotation R(F_j)),
     inertia = I_c in link-frame axes (the tensor is given in the inertial frame's axes)
 
-The end-effector is a fixed joint (origin ``robot.ee``) to a link ``ee`` with an explicit
-zero inertial: some importers (pybullet) give a link without ``<inertial>`` a mass of 1 kg.
+The end-effector is a fixed joint (origin ``robot.ee``) to a link ``ee``; it and the base
+link have an explicit zero inertial: some importers (pybullet) give a link without
+``<inertial>`` a mass of 1 kg.
 Angles: URDF rpy are fixed-axis roll, pitch, yaw, R = Rz(y) Ry(p) Rx(r) (Siciliano 2.4.2);
 numbers are written with repr, so they read back to the same double.
 
@@ -92,7 +93,7 @@ def _limit(robot: Robot, j: int) -> str:
 
 def robot_to_urdf(robot: Robot, *, friction: bool = True) -> str:
     """URDF text of ``robot`` (see the module docstring for the mapping and its limits)."""
-    links = ['  <link name="base"/>']
+    links = [f'  <link name="base">\n{_inertial(0.0, np.eye(4), np.zeros((3, 3)))}\n  </link>']
     joints = []
     parent = "base"
     for j, joint in enumerate(robot.joints):

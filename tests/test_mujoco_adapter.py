@@ -21,13 +21,14 @@ from functools import cache
 import numpy as np
 import pytest
 
-from adapters.mujoco_ import MujocoBuildError, MujocoEngine, principal_axes
+from adapters.mujoco_ import MujocoBuildError, MujocoEngine
 from adapters.protocol import Engine
 from adapters.refmodel_ import RefmodelEngine
 from adapters.registry import UnsupportedRotorModel, available_engines, make_engine
 from cases.catalog import case_names, resolve_robot
 from refmodel import bodies, kinematics, lagrange
 from refmodel.errors import RobocheckError, ShapeError
+from refmodel.inertia import principal_axes
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
 from refmodel.rotations import rpy_matrix
 from refmodel.sampling import sample_configurations

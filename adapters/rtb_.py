@@ -1,0 +1,324 @@
+"""Peter Corke's Robotics Toolbox for Python behind the Engine protocol (trailing underscore:
+does not shadow ``roboticstoolbox``). Checked with roboticstoolbox-python 1.5.0,
+spatialmath-python 1.1.19, numpy 2.4.
+
+The model is built programmatically from the refmodel :class:`~refmodel.robot.Robot`
+(never from a file), in one of two forms:
+
+- DH and MDH robots (``robot.dh`` set): an ``rtb.DHRobot`` of ``RevoluteDH`` /
+  ``PrismaticDH`` (``RevoluteMDH`` / ``PrismaticMDH`` for "mdh") links with a, alpha and
+  the fixed part of the row (d of a revolute, theta of a prismatic joint), ``offset`` =
+  theta (revolute) or d (prismatic) of the row (RTB adds q to it, as refmodel does);
+  ``base`` = ``robot.base``, ``tool`` = ``robot.tool`` (SE3). RTB's link frame is DH frame
+  i (MDH: the body frame), the frame of refmodel's ``links[i].frame``.
+- Other robots (URDF): an ``rtb.Robot`` (ERobot) of ``rtb.Link`` objects, one per joint,
+  with the ETS ``ET.SE3(placement_j) * ET.Rz()`` (``ET.tz()`` for prismatic joints), the
+  internal chain itself; the end-effector is the robot's ``tool`` = ``robot.ee``. No fixed
+  (static) links are built: RTB 1.5.0's ERobot RNE drops the transform of a fixed link
+  between two joints (see below).
+
+Conventions converted and traps met (each checked in tests/test_rtb_adapter.py):
+
+- Inertial data: RTB's ``m``, ``r`` (centre of mass in the link frame) and ``I`` (3x3
+  tensor about the centre of mass, link-frame axes) are refmodel's, but of the augmented
+  links (:func:`refmodel.bodies.augmented_inertials`: the rotor mass of joint i+1 folded
+  into body i at joint i+1's origin), moved from the body frame back into RTB's link frame
+  through ``links[i].frame``. The rotor of joint 1 sits on the base: its constant potential
+  :attr:`refmodel.robot.Robot.base_rotor_potential` is added to U.
+- Rotors, armature model only: ``Jm`` = I_m, ``G`` = k_r; RTB's RNE adds G^2 Jm qdd to the
+  joint torque, so B gets k_r^2 I_m on the diagonal (inertia, rne and accel alike).
+  The full textbook rotor model is refused (UnsupportedRotorModel).
+- Gravity: RTB's ``gravity`` attribute is g0 itself (its RNE starts from a base
+  acceleration -g0), in world axes; the DH base rotation is applied by RTB.
+- Friction: RTB's is referred to the motor side, tau_f = G^2 B qd + |G| Tc(sgn qd), so
+  ``B`` = F_v / k_r^2 and ``Tc`` = [F_s / |k_r|, -F_s / |k_r|] (G = 1 without rotor) give
+  exactly F_v qd + F_s sgn(qd), Coulomb zero at qd = 0. RTB's rne and accel include it (the
+  protocol's tau and qdd); a frictionless twin model serves bias, g, B and C.
+- J: ``jacob0`` is [v; omega] of the tool point (tool included) in world axes = [J_P; J_O].
+- C: ``DHRobot.coriolis`` is built from RNE by polarisation (velocity pairs), so it is the
+  Christoffel C. On an ERobot RTB's ``coriolis`` raises ValueError whenever a link has a
+  parent (``Robot.copy()``, used by its ``nofriction()``, keeps the copied links' parent
+  pointers into the original robot, and ``Robot.rne`` looks them up in the copy's link
+  list); there C is derived from RTB's rne with gravity off by
+  :func:`adapters.christoffel.christoffel_from_bias` (``derived``).
+- Statics: ``DHRobot.rne(q, 0, 0, gravity=0, fext=w)`` gives +J^T w for the wrench w
+  exerted *by* the end-effector on the environment (the protocol's gamma_e), w in the
+  axes of the last link frame n, moment about its origin, tool ignored: the adapter
+  rotates gamma_e into frame n and moves the moment from p_e to o_n. Robot.rne (ERobot)
+  has no fext: there tau = J^T gamma_e from jacob0 (``derived``). RTB 1.5's
+  ``payload_capacity`` uses tau_p = -J^T w for the wrench *applied to* the end-effector
+  and does not return it (there is no ``pay`` in 1.5).
+- Energies: RTB has none; T = 1/2 qd^T B qd with RTB's B, U = -sum m g0^T p_c with RTB's
+  link poses (``fkine_all``) and its link m, r (``derived``).
+- Kinematics-only robots (every mass and motor inertia zero): RTB refuses dynamics
+  ("has no dynamic parameters"); the dynamic methods raise NotImplementedError with that
+  reason. Single massless links are fine (RTB's RNE takes m = 0).
+- Known RTB 1.5.0 bug, avoided by the build above: ``Robot.rne`` (ERobot; inertia,
+  gravload, accel) composes a joint's own ETS only, so a fixed link between two joints
+  loses its transform: a planar 2R arm with link 1 (length 1) written as joint, fixed
+  ``tx(1)``, joint gets b_11 = 0.52 instead of 2.52.
+
+- Known RTB 1.5.0 bugs, worked around: the C RNE (``ne.c``, used by ``DHRobot.rne``) is
+  wrong when joint 1 is prismatic. Modified DH: it treats that joint like a revolute one
+  (omega_1 = qd_1 z, omegadot_1 = qdd_1 z, and neither qdd_1 z nor the rotation of gravity
+  enters acc_1): a single MDH prismatic link of 1 kg gets B = 0. Standard DH: it adds
+  gravity into its joint-acceleration vector in place, so gravity's x, y components (base
+  axes) leak into the later joints' qdd vector: a PR arm with g0 = [0, 9.81, 0] gets
+  g_1 = 9.81 instead of 0. For DH and MDH robots with a prismatic joint 1 the adapter makes
+  RTB's pure-Python ``rne_python`` (correct) the models' ``rne``, and derives C from it
+  (``coriolis`` works on a copy that has the C RNE again).
+- Known RTB 1.5.0 bug, worked around: ``accel`` on a one-joint robot raises LinAlgError
+  (its inertia from ``rne`` comes back as shape (1,)); there qdd = (tau - rne(q, qd, 0)) / B
+  with RTB's rne and inertia (``derived``).
+
+One configuration per call; no batched mode (RTB costs milliseconds per call).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import roboticstoolbox as rtb
+from numpy.typing import ArrayLike, NDArray
+from roboticstoolbox import ET
+from spatialmath import SE3
+
+from adapters.christoffel import christoffel_from_bias
+from adapters.registry import UnsupportedRotorModel
+from refmodel._arrays import as_batch
+from refmodel.bodies import augmented_inertials
+from refmodel.errors import RobocheckError, ShapeError
+from refmodel.inertia import transform
+from refmodel.robot import Robot
+
+
+class RtbBuildError(RobocheckError, ValueError):
+    """The Robotics Toolbox refused the model built from a robot."""
+
+
+#: Methods that need no inertial data (available on kinematics-only robots too).
+_KINEMATIC = frozenset({"fk", "jacobian", "static_torque"})
+
+
+def _se3(T: ArrayLike) -> SE3:
+    """A 4x4 homogeneous transform as an SE3 (spatialmath checks it is one)."""
+    return SE3(np.asarray(T, dtype=float))
+
+
+def _link_parameters(robot: Robot, frictionless: bool, dh: bool) -> list[dict[str, Any]]:
+    """RTB link keywords per joint: m, r, I of the augmented link in RTB's link frame, Jm, G, B, Tc.
+
+    RTB's link frame is DH frame i for a DHRobot (refmodel's ``links[i].frame`` on body i),
+    the body frame for an ERobot.
+    """
+    out = []
+    for joint, link, body in zip(robot.joints, robot.links, augmented_inertials(robot)):
+        inertial = transform(body, np.linalg.inv(np.asarray(link.frame, dtype=float))) if dh else body
+        rotor = joint.rotor
+        G = float(rotor.gear_ratio) if rotor is not None else 1.0
+        Fv = 0.0 if frictionless else joint.viscous_friction
+        Fs = 0.0 if frictionless else joint.coulomb_friction
+        out.append({
+            "m": inertial.mass, "r": np.asarray(inertial.com, dtype=float), "I": np.asarray(inertial.inertia),
+            "Jm": float(rotor.inertia) if rotor is not None else 0.0, "G": G,
+            # RTB's friction is motor-side: tau = G^2 B qd + |G| Tc(sgn qd)
+            "B": Fv / G**2, "Tc": [Fs / abs(G), -Fs / abs(G)], "qlim": joint.limits,
+        })
+    return out
+
+
+def build_model(robot: Robot, frictionless: bool = False) -> Any:
+    """The RTB model of ``robot``: a DHRobot for DH/MDH robots, else an ERobot (module docstring)."""
+    dh = robot.dh is not None and robot.convention in ("dh", "mdh")
+    params = _link_parameters(robot, frictionless, dh)
+    if dh:
+        assert robot.dh is not None
+        mdh = robot.convention == "mdh"
+        links: list[rtb.DHLink] = []
+        for row, kw in zip(robot.dh, params):
+            if row.joint == "revolute":
+                revolute = rtb.RevoluteMDH if mdh else rtb.RevoluteDH
+                links.append(revolute(d=row.d, a=row.a, alpha=row.alpha, offset=row.theta, **kw))
+            else:
+                prismatic = rtb.PrismaticMDH if mdh else rtb.PrismaticDH
+                links.append(prismatic(theta=row.theta, a=row.a, alpha=row.alpha, offset=row.d, **kw))
+        return rtb.DHRobot(links, name=robot.name, base=_se3(robot.base), tool=_se3(robot.tool),
+                           gravity=np.asarray(robot.gravity, dtype=float))
+    elinks: list[rtb.Link] = []
+    parent = None
+    for j, (joint, kw) in enumerate(zip(robot.joints, params)):
+        motion = ET.Rz() if joint.kind == "revolute" else ET.tz()
+        link = rtb.Link(ET.SE3(_se3(joint.placement)) * motion, name=f"body{j + 1}", parent=parent, **kw)
+        elinks.append(link)
+        parent = link
+    return rtb.Robot(elinks, name=robot.name, tool=_se3(robot.ee), gravity=np.asarray(robot.gravity, dtype=float))
+
+
+class RtbEngine:
+    """The Robotics Toolbox for Python behind the Engine protocol, armature rotor model only.
+
+    ``model`` is the RTB robot with friction (inverse and forward dynamics), ``frictionless``
+    its twin without (B, bias, g, C, statics); ``is_dh`` tells which RTB class was built.
+    """
+
+    name = "rtb"
+    rotor_models = ("armature",)
+    #: Quantities the adapter computes from RTB's outputs on some robot: T and U always,
+    #: C and statics for ERobots (URDF robots), C on DH/MDH robots with a prismatic joint 1,
+    #: qdd on one-joint robots. The harness reads this class attribute;
+    #: each instance's ``derived`` says exactly what is derived for its robot.
+    derived = frozenset({"kinetic_energy", "potential_energy", "coriolis_matrix", "static_torque",
+                         "forward_dynamics"})
+
+    def __init__(self, robot: Robot, rotor_model: str = "armature") -> None:
+        if rotor_model not in self.rotor_models:
+            raise UnsupportedRotorModel(
+                f"rotor_model: RTB cannot represent rotor model {rotor_model!r}: its motor inertia "
+                "G^2 Jm enters only the diagonal of B, not the full rotor coupling (use 'armature')"
+            )
+        self.robot = robot
+        self.rotor_model = rotor_model
+        try:
+            self.model = build_model(robot)
+            self.frictionless = build_model(robot, frictionless=True)
+        except (ValueError, TypeError) as e:
+            msg = " ".join(str(e).split())
+            raise RtbBuildError(f"{robot.name}: the Robotics Toolbox rejected the model built from the robot: "
+                                f"{msg}") from e
+        self.is_dh = isinstance(self.model, rtb.DHRobot)
+        #: DH/MDH robot whose joint 1 is prismatic: RTB's C RNE (ne.c) is wrong there, so the
+        #: models' ``rne`` is RTB's own pure-Python ``rne_python`` (see the module docstring)
+        self.python_rne = self.is_dh and robot.joints[0].kind == "prismatic"
+        if self.python_rne:
+            for model in (self.model, self.frictionless):
+                model.rne = model.rne_python  # inertia, gravload, accel call self.rne
+        #: why dynamics are not available (None when they are)
+        self.no_dynamics: str | None = None
+        if not self.frictionless.hasdynamics:
+            self.no_dynamics = (f"RTB has no dynamics for {robot.name!r}: every link mass and motor inertia "
+                                "is zero (RTB refuses such models)")
+        derived = {"kinetic_energy", "potential_energy"}
+        if robot.n == 1:
+            derived.add("forward_dynamics")
+        if not self.is_dh:
+            derived |= {"coriolis_matrix", "static_torque"}
+        elif self.python_rne:
+            derived.add("coriolis_matrix")
+        elif self.no_dynamics is not None:
+            derived.add("static_torque")
+        self.derived = frozenset(derived)
+        self._zero = np.zeros(robot.n)
+        self._no_gravity = np.zeros(3)
+
+    # -- argument checks -----------------------------------------------------------------
+
+    def _one(self, name: str, x: ArrayLike, size: int | None = None) -> NDArray:
+        size = self.robot.n if size is None else size
+        arr = as_batch(name, x, (size,))
+        if arr.ndim != 1:
+            raise ShapeError(f"{name}: expected shape ({size},) (one configuration), got {arr.shape}")
+        return np.ascontiguousarray(arr, dtype=float)
+
+    def _available(self, method: str) -> None:
+        if self.no_dynamics is not None and method not in _KINEMATIC:
+            raise NotImplementedError(f"{method}: not available: {self.no_dynamics}")
+
+    # -- Engine protocol -----------------------------------------------------------------
+
+    def fk(self, q: ArrayLike) -> NDArray:
+        """T_e^b (4, 4): ``fkine(q).A`` (base and tool included)."""
+        return np.array(self.model.fkine(self._one("q", q)).A, dtype=float)
+
+    def jacobian(self, q: ArrayLike) -> NDArray:
+        """[J_P; J_O] (6, n) of the end-effector origin in base axes: ``jacob0(q)``."""
+        return np.array(self.model.jacob0(self._one("q", q)), dtype=float)
+
+    def mass_matrix(self, q: ArrayLike) -> NDArray:
+        """B(q) (n, n) with the armature k_r^2 I_m on the diagonal: ``inertia(q)``."""
+        self._available("mass_matrix")
+        B = np.array(self.frictionless.inertia(self._one("q", q)), dtype=float)
+        return 0.5 * (B + B.T)
+
+    def bias(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
+        """C(q, qd) qd + g(q) (n,): ``rne(q, qd, 0)`` of the frictionless model."""
+        self._available("bias")
+        return np.asarray(self.frictionless.rne(self._one("q", q), self._one("qd", qd), self._zero), dtype=float)
+
+    def gravity(self, q: ArrayLike) -> NDArray:
+        """g(q) (n,): ``gravload(q)``."""
+        self._available("gravity")
+        return np.asarray(self.frictionless.gravload(self._one("q", q)), dtype=float)
+
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> NDArray:
+        """Christoffel C(q, qd) (n, n): ``DHRobot.coriolis``; on an ERobot derived from rne (gravity off).
+
+        C[:, j] = (h(q, qd + e_j) - h(q, qd - e_j)) / 4 with h = rne(q, ., 0, gravity=0) of the
+        frictionless model (:mod:`adapters.christoffel`).
+        """
+        self._available("coriolis_matrix")
+        q, qd = self._one("q", q), self._one("qd", qd)
+        if self.is_dh and not self.python_rne:  # coriolis() runs on a copy, which has RTB's C RNE again
+            return np.array(self.frictionless.coriolis(q, qd), dtype=float)
+
+        def h(v: NDArray, out: NDArray) -> None:
+            out[:] = self.frictionless.rne(q, v, self._zero, gravity=self._no_gravity)
+
+        return christoffel_from_bias(h, qd)
+
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> NDArray:
+        """tau = B qdd + C qd + F_v qd + F_s sgn(qd) + g: ``rne(q, qd, qdd)`` (RTB's friction)."""
+        self._available("inverse_dynamics")
+        args = self._one("q", q), self._one("qd", qd), self._one("qdd", qdd)
+        return np.asarray(self.model.rne(*args), dtype=float)
+
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> NDArray:
+        """qdd = B^-1 (tau - tau'(q, qd, 0)): ``accel(q, qd, tau)`` (friction included).
+
+        One joint: RTB's accel fails; qdd = (tau - rne(q, qd, 0)) / inertia(q) (derived).
+        """
+        self._available("forward_dynamics")
+        q, qd, tau = self._one("q", q), self._one("qd", qd), self._one("tau", tau)
+        if self.robot.n == 1:  # RTB's accel hands np.linalg.solve a (1,) "matrix" for one joint
+            B = self.model.inertia(q)
+            return np.atleast_1d((tau - np.asarray(self.model.rne(q, qd, self._zero), dtype=float)) / B[0, 0])
+        return np.asarray(self.model.accel(q, qd, tau), dtype=float)
+
+    def static_torque(self, q: ArrayLike, wrench: ArrayLike) -> NDArray:
+        """J^T gamma_e, gamma_e = [f; mu] exerted by the end-effector (base axes, moment about p_e).
+
+        DHRobot: ``rne(q, 0, 0, gravity=0, fext)`` with fext = [R_n^T f; R_n^T (mu + (p_e - o_n) x f)]
+        in the axes of link frame n about its origin o_n. ERobot: ``jacob0(q).T @ gamma_e``.
+        """
+        q, gamma = self._one("q", q), self._one("wrench", wrench, 6)
+        if not self.is_dh:
+            return np.asarray(self.model.jacob0(q), dtype=float).T @ gamma
+        if self.no_dynamics is not None:  # RTB's rne refuses massless models; statics needs no masses
+            return np.asarray(self.model.jacob0(q), dtype=float).T @ gamma
+        T_e = np.asarray(self.frictionless.fkine(q).A, dtype=float)
+        T_n = T_e @ np.linalg.inv(np.asarray(self.robot.tool, dtype=float))
+        R_n = T_n[:3, :3]
+        f, mu = gamma[:3], gamma[3:] + np.cross(T_e[:3, 3] - T_n[:3, 3], gamma[:3])
+        fext = np.concatenate([R_n.T @ f, R_n.T @ mu])
+        return np.asarray(self.frictionless.rne(q, self._zero, self._zero, gravity=self._no_gravity, fext=fext),
+                          dtype=float)
+
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+        """Derived: T = 1/2 qd^T B qd with RTB's B (armature included)."""
+        qd = self._one("qd", qd)
+        return float(0.5 * qd @ self.mass_matrix(q) @ qd)
+
+    def potential_energy(self, q: ArrayLike) -> float:
+        """Derived: U = -sum_i m_i g0^T p_ci + the base rotor's constant, RTB's link poses and m, r.
+
+        ``fkine_all(q)`` gives the base then the n link frames (tool not applied); p_ci is
+        RTB's centre of mass r_i of link i (augmented: rotor masses included) in that frame.
+        """
+        self._available("potential_energy")
+        frames = self.frictionless.fkine_all(self._one("q", q))
+        g0 = np.asarray(self.robot.gravity, dtype=float)
+        U = self.robot.base_rotor_potential
+        for i, link in enumerate(self.frictionless.links):
+            T = np.asarray(frames[i + 1].A, dtype=float)
+            U -= float(link.m) * float(g0 @ (T[:3, :3] @ np.asarray(link.r, dtype=float) + T[:3, 3]))
+        return U
