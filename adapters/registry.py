@@ -22,6 +22,7 @@ BUILTIN: dict[str, tuple[str, str, str | None, str | None]] = {
     "drake": ("adapters.drake_", "DrakeEngine", "drake", "pydrake"),
     "idyntree": ("adapters.idyntree_", "IdyntreeEngine", "idyntree", "idyntree"),
     "dart": ("adapters.dart_", "DartEngine", "dart", "dartpy"),
+    "rtb": ("adapters.rtb_", "RtbEngine", "rtb", "roboticstoolbox"),
 }
 
 
