@@ -54,9 +54,10 @@ def table(title: str, header: list[str], rows: list[list[str]]) -> str:
 
 def print_panda(res: dict[str, dict[str, float]], cfg: dict[str, Any]) -> None:
     """The Panda table: subjects as columns, and batched refmodel / Pinocchio call."""
-    from reports.bench.subjects import QUANTITIES
+    from reports.bench.subjects import ADAPTER_ENGINES, QUANTITIES
 
-    names = list(res)
+    adapters = [s for s in res if s.split()[0] in ADAPTER_ENGINES]
+    names = [s for s in res if s not in adapters]
     rows = []
     for q in QUANTITIES:
         pin = res.get("pin call", {}).get(q)
@@ -65,6 +66,14 @@ def print_panda(res: dict[str, dict[str, float]], cfg: dict[str, Any]) -> None:
     print(table(f"Panda (n = 7): time per configuration in us; batches of N = {cfg['n_batch']}, "
                 f"one-at-a-time on {cfg['n_single']} configurations",
                 ["quantity", *names, "fast/pin"], rows))
+    if adapters:
+        cols = [s for s in ("pin batch", "mj batch", *adapters) if s in res]
+        rows = [[q, *(fmt(res[s].get(q)) for s in cols)] for q in QUANTITIES]
+        capped = ", ".join(f"{e} on {c}" for e, c in ADAPTER_ENGINES.items() if c and f"{e} call" in res)
+        note = f"; one-at-a-time {capped} configurations" if capped else ""
+        print()
+        print(table("Panda (n = 7): the engines through their adapters (conversions included), us per "
+                    f"configuration ('-': not available){note}", ["quantity", *cols], rows))
 
 
 def print_chains(res: dict[int, dict[str, dict[str, float]]], exps: dict[str, dict[str, float]]) -> None:

@@ -16,6 +16,7 @@ from reports.bench.measure import best_time
 from reports.bench.subjects import (
     QUANTITIES,
     Subject,
+    adapter_subjects,
     mujoco_subjects,
     pinocchio_subjects,
     random_chain,
@@ -30,7 +31,7 @@ def time_subject(subject: Subject, states: tuple[Any, Any, Any], n_single: int, 
                  n_max: int | None = None) -> dict[str, float]:
     """Per-configuration time (us) of each quantity; batched subjects on all rows (or ``n_max``)."""
     Q, V, A = states
-    k = (n_max or len(Q)) if subject.batched else n_single
+    k = (n_max or len(Q)) if subject.batched else min(n_single, subject.max_single or n_single)
     Q, V, A = Q[:k], V[:k], A[:k]
     out = {}
     for quantity, fn in subject.calls.items():
@@ -51,13 +52,14 @@ def states_for(robot: Any, n: int, seed: int = 1) -> tuple[Any, Any, Any]:
     return s.q, s.qd, s.qdd
 
 
-def subjects_for(robot: Any) -> list[Subject]:
-    """The subjects on ``robot``: refmodel always, Pinocchio and MuJoCo when installed."""
+def subjects_for(robot: Any, *, adapters: bool = False) -> list[Subject]:
+    """The subjects on ``robot``: refmodel always, Pinocchio and MuJoCo when installed, and
+    with ``adapters`` the five more engines through their adapters."""
     out = refmodel_subjects(robot)
     for make in (pinocchio_subjects, mujoco_subjects):
         with contextlib.suppress(ImportError):  # engine not installed: its columns are left out
             out += make(robot)
-    return out
+    return out + adapter_subjects(robot) if adapters else out
 
 
 def panda_section(cfg: dict[str, Any]) -> dict[str, dict[str, float]]:
@@ -66,7 +68,8 @@ def panda_section(cfg: dict[str, Any]) -> dict[str, dict[str, float]]:
 
     robot = resolve_robot("panda")
     states = states_for(robot, cfg["n_batch"])
-    return {s.name: time_subject(s, states, cfg["n_single"], cfg["repeat"]) for s in subjects_for(robot)}
+    return {s.name: time_subject(s, states, cfg["n_single"], cfg["repeat"])
+            for s in subjects_for(robot, adapters=True)}
 
 
 def literal_cap(n: int, n_batch: int) -> int:

@@ -15,7 +15,10 @@ model that the engines represent.
   ``pin batch``: the batched adapter (rneaInParallel where it applies);
 - ``mj call``: the bare MuJoCo pipelines (mj_kinematics; + mj_comPos + mj_jacSite;
   + mj_makeM + mj_fullM; mj_comVel + mj_rne; mj_inverse; C by 2n bias evaluations),
-  ``mj batch``: the batched adapter.
+  ``mj batch``: the batched adapter;
+- ``<engine> call`` / ``<engine> batch`` for pybullet, Drake, iDynTree, DART and the
+  Robotics Toolbox: their adapters, per call in a loop (the conversions included) and
+  batched where the adapter has a batched mode (:func:`adapter_subjects`).
 """
 
 from __future__ import annotations
@@ -39,11 +42,16 @@ Fn = Callable[[np.ndarray, np.ndarray, np.ndarray], object]
 
 @dataclass(frozen=True)
 class Subject:
-    """One implementation: ``batched`` callables take all N rows at once, others loop inside."""
+    """One implementation: ``batched`` callables take all N rows at once, others loop inside.
+
+    ``max_single`` caps the configurations of a one-at-a-time subject (an engine at
+    milliseconds per call is timed on fewer).
+    """
 
     name: str
     batched: bool
     calls: dict[str, Fn]
+    max_single: int | None = None
 
 
 def _loop(fn: Callable[..., object], arity: int) -> Fn:
@@ -198,14 +206,58 @@ def _mujoco_coriolis(m: Any, n: int, pos: Callable[[np.ndarray], None],
     return C1
 
 
+#: Protocol method of each timed quantity.
+METHODS = {"fk": "fk", "J": "jacobian", "M": "mass_matrix", "C": "coriolis_matrix", "g": "gravity", "bias": "bias",
+           "tau": "inverse_dynamics"}
+
+
 def _engine_batch(engine: object) -> dict[str, Fn]:
-    g = getattr
-    return {
-        "fk": lambda Q, V, A: g(engine, "fk")(Q), "J": lambda Q, V, A: g(engine, "jacobian")(Q),
-        "M": lambda Q, V, A: g(engine, "mass_matrix")(Q), "C": lambda Q, V, A: g(engine, "coriolis_matrix")(Q, V),
-        "g": lambda Q, V, A: g(engine, "gravity")(Q), "bias": lambda Q, V, A: g(engine, "bias")(Q, V),
-        "tau": lambda Q, V, A: g(engine, "inverse_dynamics")(Q, V, A),
-    }
+    """The protocol methods of a batched engine, each called once on all rows."""
+    args: dict[int, Callable[..., tuple[np.ndarray, ...]]] = {
+        1: lambda Q, V, A: (Q,), 2: lambda Q, V, A: (Q, V), 3: lambda Q, V, A: (Q, V, A)}
+
+    def bind(method: Callable[..., object], a: Callable[..., tuple[np.ndarray, ...]]) -> Fn:
+        return lambda Q, V, A: method(*a(Q, V, A))
+
+    return {k: bind(getattr(engine, m), args[ARITY[k]]) for k, m in METHODS.items()}
+
+
+#: The engines timed through their adapters (not through bare calls), and the configurations
+#: a one-at-a-time timing of each is capped at (None: as many as the other subjects).
+ADAPTER_ENGINES: dict[str, int | None] = {"pybullet": None, "drake": None, "idyntree": None, "dart": None,
+                                          "rtb": 20}
+
+
+def adapter_subjects(robot: Robot) -> list[Subject]:
+    """``<engine> call`` (the adapter's per-call methods in a loop: conversions included) and,
+    where the adapter has a batched mode, ``<engine> batch``, for each installed engine of
+    :data:`ADAPTER_ENGINES`. A quantity the engine cannot provide is left out."""
+    from adapters.registry import available_engines, engine_factory, make_engine
+
+    out = []
+    for name, cap in ADAPTER_ENGINES.items():
+        if name not in available_engines():
+            continue
+        e = make_engine(name, robot)
+        calls = {k: _loop(getattr(e, m), ARITY[k]) for k, m in METHODS.items()}
+        out.append(Subject(f"{name} call", False, _available(calls, robot.n), cap))
+        if getattr(engine_factory(name), "batch_option", False):
+            out.append(Subject(f"{name} batch", True, _available(_engine_batch(make_engine(name, robot, batched=True)),
+                                                                 robot.n)))
+    return out
+
+
+def _available(calls: dict[str, Fn], n: int) -> dict[str, Fn]:
+    """The calls that do not raise NotImplementedError on a zero state."""
+    z = np.zeros((1, n))
+    out = {}
+    for k, fn in calls.items():
+        try:
+            fn(z, z, z)
+        except NotImplementedError:
+            continue
+        out[k] = fn
+    return out
 
 
 def random_chain(n: int, seed: int = 0) -> Robot:
