@@ -74,6 +74,12 @@ Conventions converted and traps met (iDynTree 15.1, each checked by
   methods whose value contains the armature (B, tau, qdd, T); bias, g, C and U do not
   depend on the constant diagonal k_r^2 I_m and are provided. The full textbook rotor
   model is refused (:class:`adapters.registry.UnsupportedRotorModel`).
+- Per-body data for discrepancy localisation (:meth:`IdyntreeEngine.body_state`) are read
+  back from KinDynComputations' own copy of the model (``kd.model()``): link poses from
+  ``getWorldTransform`` of each link, mass / centre of mass / tensor from
+  ``Link.getInertia()``. Trap: a SpatialInertia stores its rotational inertia about the
+  *link origin* (``getRotationalInertiaWrtFrameOrigin``); the tensor about the centre of
+  mass is ``getRotationalInertiaWrtCenterOfMass``.
 - Inertial data are used as written (no triangle-inequality check); massless links are
   accepted (all quantities as the reference; forward dynamics raises IdyntreeError if
   B(q) is singular).
@@ -100,7 +106,7 @@ from numpy.typing import ArrayLike, NDArray
 from adapters.batching import Batchable, Rowwise
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
-from refmodel.bodies import augmented_inertials
+from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
 from refmodel.robot import Robot
 
@@ -232,6 +238,9 @@ class IdyntreeEngine(Batchable):
         self.ee_frame = kd.getFrameIndex("ee")
         self.ee_link = model.getLinkIndex(f"body{n}")
         self.total_mass = float(model.getTotalMass())
+        #: iDynTree's link (= frame) index of body j+1, and link frame i in body i (robot constants)
+        self.body_links = [model.getLinkIndex(f"body{j + 1}") for j in range(n)]
+        self._link_frames = np.stack([np.asarray(link.frame, dtype=float) for link in robot.links])
         #: reason the armature-dependent methods are not available ("" when they are)
         self.armature_reason = (
             f"iDynTree has no joint armature, and {robot.name!r} has rotor inertias k_r^2 I_m "
@@ -422,3 +431,33 @@ class IdyntreeEngine(Batchable):
             p_com = np.asarray(self.kd.getCenterOfMassPosition().toNumPy())
             U = -self.total_mass * float(self._gravity @ p_com)
         out[0] = U + self.robot.base_rotor_potential
+
+    # -- per-body data (discrepancy localisation, reports.localise) ----------------------------
+
+    def body_state(self, q: ArrayLike) -> BodyState:
+        """iDynTree's bodies in world (= base) axes, read from KinDynComputations' model.
+
+        ``link_poses`` (n, 4, 4): ``getWorldTransform`` of link ``body{i}`` @ ``links[i].frame``;
+        ``mass``, ``com``, ``inertia`` from each link's ``getInertia()`` (SpatialInertia in link
+        axes): the mass, R c + p and R I_c R^T with I_c = ``getRotationalInertiaWrtCenterOfMass``
+        (not the stored tensor, which is about the link origin). The bodies carry the rotor mass
+        of the next joint: the augmented links of :func:`refmodel.bodies.body_state`.
+        """
+        q = self._one("q", q, self.robot.n)
+        self._state(q)
+        kd = self.kd
+        model = kd.model()
+        # asHomogeneousTransform / toNumPy convert by value (no reference into a temporary kept)
+        X = np.stack([np.array(kd.getWorldTransform(i).asHomogeneousTransform().toNumPy(), dtype=float)
+                      for i in self.body_links])
+        inertias = [model.getLink(i).getInertia() for i in self.body_links]
+        mass = np.array([float(I.getMass()) for I in inertias])
+        c = np.stack([np.array(I.getCenterOfMass().toNumPy(), dtype=float) for I in inertias])
+        I_c = np.stack([np.array(I.getRotationalInertiaWrtCenterOfMass().toNumPy(), dtype=float) for I in inertias])
+        R, p = X[:, :3, :3], X[:, :3, 3]
+        return BodyState(
+            link_poses=X @ self._link_frames,
+            mass=mass,
+            com=np.einsum("nij,nj->ni", R, c) + p,
+            inertia=R @ I_c @ np.swapaxes(R, -1, -2),
+        )

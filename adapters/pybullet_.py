@@ -77,6 +77,11 @@ static torque J^T gamma_e with pybullet's J (gamma_e exerted by the end-effector
 axes, moment about p_e); T = 1/2 qd^T B qd with pybullet's B; U = -sum m_i g0^T p_ci
 with pybullet's masses and double-precision centres of mass.
 
+Per-body data for discrepancy localisation (:meth:`PybulletEngine.body_state`): read back
+from pybullet (body frames and COM frames from getLinkStates' double-precision entries,
+masses and principal moments from getDynamicsInfo of the COM links), the tensor rotated
+back to world axes about the COM.
+
 With ``batched=True`` every method also accepts a batch (..., n) (:mod:`adapters.batching`);
 the per-sample kernels are the same, the loop over samples stays in Python.
 """
@@ -98,7 +103,7 @@ from adapters.batching import Batchable, Rowwise
 from adapters.christoffel import christoffel_from_bias
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
-from refmodel.bodies import augmented_inertials
+from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
 from refmodel.euler import matrix_to_rpy
 from refmodel.inertia import principal_axes
@@ -339,7 +344,7 @@ class PybulletEngine(Batchable):
             masses.append(m)
         #: body masses as pybullet holds them (rotor masses folded in), for U
         self._masses = np.array(masses)
-
+        self._link_frames = np.stack([np.asarray(lk.frame, dtype=float) for lk in robot.links])
 
     # -- lifetime ----------------------------------------------------------------------
 
@@ -506,3 +511,35 @@ class PybulletEngine(Batchable):
         states = p.getLinkStates(self.body, self._com, computeForwardKinematics=1, physicsClientId=self._cid)
         p_c = np.array([s[0] for s in states])
         out[0] = -float(self._masses @ (p_c @ np.asarray(self._g0)))
+
+    # -- per-body data for discrepancy localisation -------------------------------------
+
+    def body_state(self, q: ArrayLike) -> BodyState:
+        """pybullet's bodies in world axes at one configuration (for :mod:`reports.localise`).
+
+        ``link_poses`` = body j's world frame @ ``links[j].frame``, body j's frame from
+        getLinkStates' double-precision COM frame of URDF link ``body{j}`` (its zero
+        inertial sits at its origin, identity axes: checked at build); ``mass`` =
+        getDynamicsInfo mass of the COM link ``com{j}`` (body j carries none), i.e. link j
+        plus the rotor mass of joint j+1, the augmented link of :mod:`refmodel.bodies`;
+        ``com`` = that link's double-precision world COM; ``inertia`` = R diag(w) R^T, w its
+        principal moments (getDynamicsInfo), R its world COM-frame axes. Available with
+        rotor inertia too (no armature enters these data).
+        """
+        self._available("body_state")
+        q = self._one("q", q, self.robot.n)
+        with _translate("getLinkStates"):
+            self._set_q(q)
+            states = p.getLinkStates(self.body, self._dof + self._com, computeForwardKinematics=1,
+                                     physicsClientId=self._cid)
+            dyn = [p.getDynamicsInfo(self.body, k, physicsClientId=self._cid)[:3] for k in self._com]
+        n = self.robot.n
+        X = np.stack([_pose(s[0], s[1]) for s in states[:n]])
+        R = np.stack([_xyzw_matrix(s[1]) for s in states[n:]])
+        moments = np.array([d[2] for d in dyn], dtype=float)
+        return BodyState(
+            link_poses=X @ self._link_frames,
+            mass=np.array([d[0] for d in dyn], dtype=float),
+            com=np.array([s[0] for s in states[n:]], dtype=float),
+            inertia=np.einsum("nij,nj,nkj->nik", R, moments, R),
+        )

@@ -5,14 +5,15 @@ spatialmath-python 1.1.19, numpy 2.4.
 The model is built programmatically from the refmodel :class:`~refmodel.robot.Robot`
 (never from a file), in one of two forms:
 
-- DH and MDH robots (``robot.dh`` set): an ``rtb.DHRobot`` of ``RevoluteDH`` /
-  ``PrismaticDH`` (``RevoluteMDH`` / ``PrismaticMDH`` for "mdh") links with a, alpha and
-  the fixed part of the row (d of a revolute, theta of a prismatic joint), ``offset`` =
+- DH and MDH robots (``robot.dh`` set and still describing the chain): an ``rtb.DHRobot``
+  of ``RevoluteDH`` / ``PrismaticDH`` (``RevoluteMDH`` / ``PrismaticMDH`` for "mdh")
+  links with a, alpha and the fixed part of the row (d of a revolute, theta of a prismatic joint), ``offset`` =
   theta (revolute) or d (prismatic) of the row (RTB adds q to it, as refmodel does);
   ``base`` = ``robot.base``, ``tool`` = ``robot.tool`` (SE3). RTB's link frame is DH frame
   i (MDH: the body frame), the frame of refmodel's ``links[i].frame``.
-- Other robots (URDF): an ``rtb.Robot`` (ERobot) of ``rtb.Link`` objects, one per joint,
-  with the ETS ``ET.SE3(placement_j) * ET.Rz()`` (``ET.tz()`` for prismatic joints), the
+- Other robots (URDF, or a DH robot whose joints, link frames or ee no longer match its
+  table, e.g. edited after loading): an ``rtb.Robot`` (ERobot) of ``rtb.Link`` objects,
+  one per joint, with the ETS ``ET.SE3(placement_j) * ET.Rz()`` (``ET.tz()`` for prismatic joints), the
   internal chain itself; the end-effector is the robot's ``tool`` = ``robot.ee``. No fixed
   (static) links are built: RTB 1.5.0's ERobot RNE drops the transform of a fixed link
   between two joints (see below).
@@ -71,6 +72,13 @@ Conventions converted and traps met (each checked in tests/test_rtb_adapter.py):
   (its inertia from ``rne`` comes back as shape (1,)); there qdd = (tau - rne(q, qd, 0)) / B
   with RTB's rne and inertia (``derived``).
 
+- Per-body data (:meth:`RtbEngine.body_state`, for discrepancy localisation): RTB's link
+  poses (``fkine_all`` for a DHRobot: DH frame i = ``links[i].frame`` on body i; per-link
+  ``fkine(q, end=link, tool=identity)`` for an ERobot: the body frame, composed with
+  ``links[i].frame``) and its links' ``m``, ``r``, ``I`` rotated from that frame into world
+  axes. Frame change and rotation commute, so the DH-frame data read back this way are the
+  body inertial's world values.
+
 One configuration per call; no batched mode (RTB costs milliseconds per call).
 """
 
@@ -87,10 +95,10 @@ from spatialmath import SE3
 from adapters.christoffel import christoffel_from_bias
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
-from refmodel.bodies import augmented_inertials
+from refmodel.bodies import BodyState, augmented_inertials
 from refmodel.errors import RobocheckError, ShapeError
 from refmodel.inertia import transform
-from refmodel.robot import Robot
+from refmodel.robot import Robot, _dh_chain, link_transform
 
 
 class RtbBuildError(RobocheckError, ValueError):
@@ -128,9 +136,28 @@ def _link_parameters(robot: Robot, frictionless: bool, dh: bool) -> list[dict[st
     return out
 
 
+def dh_table_describes_chain(robot: Robot) -> bool:
+    """Whether ``robot.dh`` (with ``base``, ``tool``) still gives the robot's joints, link frames and ee.
+
+    False for a robot whose chain was edited after it was built from its table (a joint's
+    type or placement changed, as a faulty importer would): a DHRobot built from the table
+    would silently model the unedited robot, so such a robot is built as an ERobot.
+    """
+    if robot.dh is None or robot.convention not in ("dh", "mdh") or len(robot.dh) != robot.n:
+        return False
+    if any(row.joint != joint.kind for row, joint in zip(robot.dh, robot.joints)):
+        return False
+    placements, frames, ee = _dh_chain(robot.convention, [link_transform(robot.convention, r) for r in robot.dh],
+                                       np.asarray(robot.base, dtype=float), np.asarray(robot.tool, dtype=float))
+    pairs = [*zip(placements, (j.placement for j in robot.joints)), *zip(frames, (lk.frame for lk in robot.links)),
+             (ee, robot.ee)]
+    return all(np.allclose(a, np.asarray(b, dtype=float), rtol=0, atol=1e-12) for a, b in pairs)
+
+
 def build_model(robot: Robot, frictionless: bool = False) -> Any:
-    """The RTB model of ``robot``: a DHRobot for DH/MDH robots, else an ERobot (module docstring)."""
-    dh = robot.dh is not None and robot.convention in ("dh", "mdh")
+    """The RTB model of ``robot``: a DHRobot for DH/MDH robots whose table describes the chain
+    (:func:`dh_table_describes_chain`), else an ERobot (module docstring)."""
+    dh = dh_table_describes_chain(robot)
     params = _link_parameters(robot, frictionless, dh)
     if dh:
         assert robot.dh is not None
@@ -210,6 +237,7 @@ class RtbEngine:
         self.derived = frozenset(derived)
         self._zero = np.zeros(robot.n)
         self._no_gravity = np.zeros(3)
+        self._link_frames = np.stack([np.asarray(lk.frame, dtype=float) for lk in robot.links])
 
     # -- argument checks -----------------------------------------------------------------
 
@@ -322,3 +350,32 @@ class RtbEngine:
             T = np.asarray(frames[i + 1].A, dtype=float)
             U -= float(link.m) * float(g0 @ (T[:3, :3] @ np.asarray(link.r, dtype=float) + T[:3, 3]))
         return U
+
+    def body_state(self, q: ArrayLike) -> BodyState:
+        """RTB's bodies in world axes (for discrepancy localisation), read from ``model``.
+
+        Link poses: DHRobot ``fkine_all(q)[i + 1]`` (DH/MDH frame i, which is ``links[i].frame``
+        on body i); ERobot ``fkine(q, end=link_i, tool=identity)`` (the body frame) @
+        ``links[i].frame``. Masses, centres of mass and tensors: RTB's link ``m``, ``r``, ``I``
+        (augmented links, in RTB's link frame with pose T) as p_c = R r + p, R I R^T.
+        """
+        q = self._one("q", q)
+        links = self.model.links
+        if self.is_dh:
+            frames = self.model.fkine_all(q)
+            T_rtb = np.stack([np.asarray(frames[i + 1].A, dtype=float) for i in range(len(links))])
+            link_poses = T_rtb
+        else:
+            identity = SE3()
+            T_rtb = np.stack([np.asarray(self.model.fkine(q, end=link, tool=identity).A, dtype=float)
+                              for link in links])
+            link_poses = T_rtb @ self._link_frames
+        R, p = T_rtb[:, :3, :3], T_rtb[:, :3, 3]
+        r = np.stack([np.asarray(link.r, dtype=float).reshape(3) for link in links])
+        I = np.stack([np.asarray(link.I, dtype=float).reshape(3, 3) for link in links])
+        return BodyState(
+            link_poses=link_poses,
+            mass=np.array([float(link.m) for link in links]),
+            com=np.einsum("nij,nj->ni", R, r) + p,
+            inertia=R @ I @ np.swapaxes(R, -1, -2),
+        )

@@ -13,8 +13,9 @@ import pandas as pd
 import pytest
 
 from adapters import registry
-from adapters.registry import available_engines, make_engine
+from adapters.registry import available_engines, engine_factory, make_engine
 from cases.catalog import bundled_cases, resolve_robot
+from cases.properties.variants import without_rotor_inertia
 from refmodel.errors import EngineNotAvailable
 from refmodel.sampling import sample_states
 from reports.crosscheck import crosscheck_robot
@@ -24,18 +25,40 @@ ENGINES = [e for e in available_engines() if e != "refmodel"]
 N_SWEEP = 1000
 
 
+#: The quantities the joint armature k_r^2 I_m enters: an engine without armature
+#: (``models_rotor_inertia = False``) says "not available" for these, and only these.
+ARMATURE_QUANTITIES = {"M", "tau", "qdd", "T"}
+
+
+def without_armature(engine: str) -> bool:
+    return not getattr(engine_factory(engine), "models_rotor_inertia", True)
+
+
+def _sweep(engine: str, robot, label: str) -> float:
+    """Worst relative error of ``engine`` on ``robot`` over N_SWEEP states; every row agrees,
+    except the armature quantities of an engine without armature on a robot with rotor inertia."""
+    res = crosscheck_robot(robot, label, {engine: make_engine(engine, robot, "armature")},
+                           sample_states(robot, N_SWEEP, seed=11), seed=11, localise=False)
+    rows = res.rows[res.rows.engine == engine]
+    if without_armature(engine) and robot.armature.any():
+        na = rows[rows.verdict == "not available"]
+        assert set(na.quantity) == ARMATURE_QUANTITIES, f"{label}: {sorted(set(na.quantity))}"
+        assert na.message.str.contains("armature").all(), na.message.tolist()
+        rows = rows[rows.verdict != "not available"]
+    assert (rows["sample"] >= 0).all(), rows[rows["sample"] < 0].message.tolist()
+    bad = rows[rows.verdict != "agrees"]
+    assert bad.empty, f"{label}: {bad.head().to_dict('records')}"
+    return float(rows.rel_err.max())
+
+
 @pytest.mark.parametrize("engine", ENGINES)
 def test_no_discrepancy_on_every_bundled_robot_at_1000_states(engine):
     worst = {}
     for case in bundled_cases():
         robot = resolve_robot(case.name)
-        res = crosscheck_robot(robot, case.name, {engine: make_engine(engine, robot, "armature")},
-                               sample_states(robot, N_SWEEP, seed=11), seed=11, localise=False)
-        rows = res.rows[res.rows.engine == engine]
-        assert (rows["sample"] >= 0).all(), rows[rows["sample"] < 0].message.tolist()
-        bad = rows[rows.verdict != "agrees"]
-        assert bad.empty, f"{case.name}: {bad.head().to_dict('records')}"
-        worst[case.name] = float(rows.rel_err.max())
+        worst[case.name] = _sweep(engine, robot, case.name)
+        if without_armature(engine) and robot.armature.any():  # its dynamics checked without rotor inertia
+            worst[case.name + " (I_m = 0)"] = _sweep(engine, without_rotor_inertia(robot), case.name)
     print(f"\n{engine}: worst relative error per robot at N={N_SWEEP}:",
           {k: f"{v:.1e}" for k, v in worst.items()})
     assert max(worst.values()) < 1e-11  # the engines agree to ~1e-13 (design.md)
@@ -58,7 +81,11 @@ def test_eval_gives_the_same_keys_and_values_for_every_engine(engine):
     _, ref, _ = eval_json(*common, "--engine", "refmodel")
     assert set(out) == set(ref) == {"robot", "engine", "n", "q", "qd", "rotor_model", "fk", "J", "M", "C", "bias",
                                     "g", "tau", "qdd", "static_torque", "T", "U"}
-    for key in ("fk", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U"):
+    keys = {"fk", "J", "M", "C", "bias", "g", "tau", "qdd", "static_torque", "T", "U"}
+    if without_armature(engine):  # the Puma has rotors: what the armature enters is not available
+        assert {k for k in keys if out[k] == "not available"} == ARMATURE_QUANTITIES
+        keys -= ARMATURE_QUANTITIES
+    for key in sorted(keys):
         np.testing.assert_allclose(out[key], ref[key], rtol=1e-9, atol=1e-9, err_msg=key)
 
 
@@ -83,11 +110,14 @@ def test_full_rotor_model_where_the_engine_has_it():
 
 def test_missing_engine_package_names_the_pip_extra(monkeypatch):
     real = registry.importlib.util.find_spec
-    monkeypatch.setattr(registry.importlib.util, "find_spec", lambda name, *a: None if name == "mujoco"
+    monkeypatch.setattr(registry.importlib.util, "find_spec", lambda name, *a: None if name in ("mujoco", "pybullet")
                         else real(name, *a))
-    with pytest.raises(EngineNotAvailable, match=r"pip install 'robocheck\[mujoco\]'"):
+    with pytest.raises(EngineNotAvailable, match=r"pip install 'robocheck\[pybullet\]'"):
+        make_engine("pybullet", resolve_robot("planar_2r"))
+    # MuJoCo is a dependency of robocheck itself: a missing one means a broken install
+    with pytest.raises(EngineNotAvailable, match=r"needs the Python package 'mujoco': reinstall robocheck"):
         make_engine("mujoco", resolve_robot("planar_2r"))
-    assert "mujoco" not in available_engines()
+    assert "mujoco" not in available_engines() and "pybullet" not in available_engines()
 
 
 def test_third_party_engine_as_module_attribute():

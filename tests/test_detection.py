@@ -13,8 +13,9 @@ import faulty_engine as fe
 import numpy as np
 import pytest
 
-from adapters.registry import available_engines
+from adapters.registry import available_engines, engine_factory
 from cases.catalog import resolve_robot
+from cases.properties.variants import without_rotor_inertia
 from refmodel.robot import Robot
 from refmodel.sampling import sample_states
 from reports.crosscheck import crosscheck_robot
@@ -22,12 +23,16 @@ from reports.crosscheck import crosscheck_robot
 BASES = available_engines()
 
 
-def robot_for(bug: str) -> Robot:
+def robot_for(bug: str, base: str) -> Robot:
     """The robot each bug is planted in: the Puma 560 (rotors, offsets, anisotropic inertias), the
-    Stanford arm for the prismatic joint, the Puma with viscous friction for friction."""
+    Stanford arm for the prismatic joint, the Puma with viscous friction for friction. For a base
+    engine without joint armature (``models_rotor_inertia = False``) the Puma's rotors keep
+    their masses and gear ratios but no inertia, which that engine could not represent."""
     if bug == "prismatic_as_revolute":
         return resolve_robot("stanford_arm")
     robot = resolve_robot("puma560")
+    if not getattr(engine_factory(base), "models_rotor_inertia", True):
+        robot = without_rotor_inertia(robot)
     if bug == "friction_missing":
         robot = dataclasses.replace(robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.5)
                                                         for j in robot.joints))
@@ -48,7 +53,7 @@ def expected_link(bug: str, robot: Robot) -> int | None:
 
 
 def detect(bug: str, base: str) -> tuple[bool, bool, str]:
-    robot = robot_for(bug)
+    robot = robot_for(bug, base)
     engine = fe.faulty_engine(bug, robot, base=base)
     res = crosscheck_robot(robot, robot.name, {"faulty": engine}, sample_states(robot, 30, seed=3), seed=3)
     detected = bool((res.rows.verdict == "discrepancy").any())
@@ -64,7 +69,11 @@ def detect(bug: str, base: str) -> tuple[bool, bool, str]:
 @pytest.mark.parametrize("base", BASES)
 def test_every_planted_bug_is_detected_and_localised(base, capsys):
     table = []
-    for bug in fe.BUGS:
+    # an engine without joint armature is checked on robots without rotor inertia (robot_for):
+    # a bug that drops the armature has nothing to drop there
+    has_armature = getattr(engine_factory(base), "models_rotor_inertia", True)
+    bugs = [b for b in fe.BUGS if b != "armature_missing" or has_armature]
+    for bug in bugs:
         detected, localised, summary = detect(bug, base)
         table.append((bug, detected, localised, summary))
     with capsys.disabled():
@@ -73,7 +82,7 @@ def test_every_planted_bug_is_detected_and_localised(base, capsys):
             print(f"  {bug:26s} detected={'yes' if d else 'NO '} localised={'yes' if loc else 'NO '}  {s}")
     missed = [b for b, d, loc, _ in table if not (d and loc)]
     assert not missed, f"bugs not detected or not localised: {missed}"
-    assert len(table) >= 12
+    assert len(table) >= 12 and len(table) >= len(fe.BUGS) - 1
 
 
 def test_correct_engine_gives_no_discrepancy_and_no_finding():

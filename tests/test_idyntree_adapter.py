@@ -314,6 +314,37 @@ def test_external_wrench_is_on_the_link_in_world_axes_about_its_origin() -> None
     np.testing.assert_allclose(E._tau.jointTorques().toNumPy(), -J_n.toNumPy()[:, 6:].T @ f_L, rtol=0, atol=1e-14)
 
 
+@pytest.mark.parametrize("name", ["puma560", "planar_2r_rotors", "stanford_arm", "panda", "custom_dh", "custom_mdh"])
+def test_body_state_matches_refmodel(name: str) -> None:
+    """body_state, read back from KinDynComputations' model (link poses, and each link's
+    SpatialInertia with the tensor about the centre of mass), equals the reference's augmented
+    bodies (link + rotor mass of the next joint) to 1e-12 of each field's magnitude."""
+    robot = robot_named(name)
+    E, R = IdyntreeEngine(robot), RefmodelEngine(robot, rotor_model="armature")
+    for q, *_ in list(states(robot, seed=5))[:10]:
+        got, want = E.body_state(q), R.body_state(q)
+        for field in ("link_poses", "mass", "com", "inertia"):
+            x, y = getattr(got, field), getattr(want, field)
+            assert x.shape == y.shape, field
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * max(1.0, float(np.abs(y).max())),
+                                       err_msg=f"{name}: {field}")
+
+
+def test_body_state_tensor_is_about_the_centre_of_mass() -> None:
+    """The stored SpatialInertia tensor is about the link origin; body_state uses the one about
+    the centre of mass (for a link with an offset centre of mass the two differ)."""
+    robot = robot_named("custom_dh")
+    E = IdyntreeEngine(robot)
+    q = np.zeros(robot.n)
+    state = E.body_state(q)
+    I = E.kd.model().getLink(E.body_links[0]).getInertia()
+    R = E.kd.getWorldTransform(E.body_links[0]).asHomogeneousTransform().toNumPy()[:3, :3]
+    I_o = R @ I.getRotationalInertiaWrtFrameOrigin().toNumPy() @ R.T
+    I_c = R @ I.getRotationalInertiaWrtCenterOfMass().toNumPy() @ R.T
+    assert np.abs(I_o - I_c).max() > 1e-3
+    np.testing.assert_allclose(state.inertia[0], I_c, rtol=0, atol=1e-15)
+
+
 # -- errors, shapes, batches, massless links ------------------------------------------------
 
 

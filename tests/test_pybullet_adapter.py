@@ -344,6 +344,45 @@ def test_massless_links() -> None:
         P.forward_dynamics(q, q, q)
 
 
+BODY_STATE_ROBOTS = ["puma560", "stanford_arm", "panda", "custom_mdh", "custom_dh_rotor_masses"]
+
+
+@pytest.mark.parametrize("name", BODY_STATE_ROBOTS)
+def test_body_state_matches_refmodel(name: str) -> None:
+    """body_state as pybullet holds the bodies (link frames, augmented masses with the rotor
+    masses, world COMs, world-axes tensors about them) = the reference's, to 1e-12 of each
+    field's magnitude; available with rotor inertia (no armature enters it)."""
+    robot = robot_named(name)
+    P = PybulletEngine(robot)
+    R = RefmodelEngine(robot, rotor_model="armature")
+    for q in sample_states(robot, 10, seed=5).q:
+        a, b = P.body_state(q), R.body_state(q)
+        for field in ("link_poses", "mass", "com", "inertia"):
+            x, y = getattr(a, field), getattr(b, field)
+            assert x.shape == y.shape == {"link_poses": (robot.n, 4, 4), "mass": (robot.n,),
+                                          "com": (robot.n, 3), "inertia": (robot.n, 3, 3)}[field]
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * np.abs(y).max(), err_msg=f"{name}: {field}")
+
+
+def test_body_state_reads_pybullet_and_massless_bodies() -> None:
+    """The values are read from pybullet's model at the call: a mass changed inside pybullet
+    (changeDynamics) shows up; a massless body gives mass 0, zero tensor, COM at the body origin."""
+    robot = robot_named("puma560")
+    P = PybulletEngine(robot)
+    q = np.full(robot.n, 0.3)
+    p.changeDynamics(P.body, P._com[2], mass=123.0, physicsClientId=P._cid)
+    assert P.body_state(q).mass[2] == 123.0
+    rows = [DHRow("revolute", 0.5, 0.0, 0.0, 0.0), DHRow("revolute", 0.4, 0.0, 0.0, 0.0)]
+    specs = [LinkSpec(f"l{i}", Inertial(0.0, np.zeros(3), np.zeros((3, 3)))) for i in (1, 2)]
+    massless = robot_from_dh("massless", rows, specs, kinematics_only=True)
+    a, b = PybulletEngine(massless).body_state(q[:2]), RefmodelEngine(massless).body_state(q[:2])
+    np.testing.assert_array_equal(a.mass, 0.0)
+    np.testing.assert_array_equal(a.inertia, 0.0)
+    np.testing.assert_allclose(a.com, b.com, rtol=0, atol=1e-15)
+    with pytest.raises(ShapeError, match="q: expected shape"):
+        P.body_state(np.zeros(3))
+
+
 def test_shape_errors_name_the_argument() -> None:
     P = PybulletEngine(robot_named("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):

@@ -155,7 +155,9 @@ VISIBLE_ROBOT_ROWS = ("[...document.querySelectorAll('#matrix tbody.robot-group'
 @pytest.fixture(scope="module")
 def good_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("good") / "rep"
-    r = robocheck("run", "--robots", "planar_2r_rotors,puma560,stanford_arm,ur5", "--n", "25", "--out", str(out))
+    # two engines, whose rows the assertions below count (the seven-engine layout has its own test)
+    r = robocheck("run", "--robots", "planar_2r_rotors,puma560,stanford_arm,ur5", "--engines", "pinocchio,mujoco",
+                  "--n", "25", "--out", str(out))
     assert r.returncode == 0, r.stdout + r.stderr
     return out
 

@@ -378,3 +378,32 @@ def test_raw_c_rne_dh_prismatic_joint_1_gravity() -> None:
 def test_raw_accel_one_joint() -> None:
     R = rtb.DHRobot([rtb.RevoluteDH(a=1.0, m=1.0, r=[-0.5, 0.0, 0.0], I=np.eye(3))])
     np.testing.assert_allclose(R.accel([0.0], [0.0], [1.0], gravity=[0, 0, 0]), [1.0 / 1.25], rtol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh", "ur5", "panda"])
+def test_body_state_matches_refmodel(name: str) -> None:
+    """RTB's link poses, augmented masses, world COMs and tensors = the reference's (1e-12 relative)."""
+    robot = robot_named(name)
+    E, R = RtbEngine(robot), RefmodelEngine(robot, rotor_model="armature")
+    for q, *_ in states(robot, 3, seed=5):
+        a, b = E.body_state(q), R.body_state(q)
+        for field in ("link_poses", "mass", "com", "inertia"):
+            x, y = np.asarray(getattr(a, field)), np.asarray(getattr(b, field))
+            assert x.shape == y.shape, field
+            np.testing.assert_allclose(x, y, rtol=0, atol=1e-12 * max(float(np.abs(y).max()), 1e-300),
+                                       err_msg=f"{name}: {field}")
+
+
+@pytest.mark.parametrize("edit", ["kind", "placement"])
+def test_dh_robot_edited_after_loading_is_built_from_its_chain(edit: str) -> None:
+    """A DH robot whose joints no longer match its table (joint 2 made revolute, or its placement
+    turned) is built as an ERobot from the chain, not silently from the stale DH table."""
+    robot = robot_named("custom_dh")
+    joints = list(robot.joints)
+    if edit == "kind":
+        joints[1] = dataclasses.replace(joints[1], kind="revolute")
+    else:
+        joints[1] = dataclasses.replace(joints[1], placement=joints[1].placement @ np.diag([1.0, -1.0, -1.0, 1.0]))
+    edited = dataclasses.replace(robot, joints=tuple(joints))
+    assert RtbEngine(robot).is_dh and not RtbEngine(edited).is_dh
+    compare(edited, n_samples=3)

@@ -13,8 +13,9 @@ from hypothesis import HealthCheck, find, given, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
-from adapters.registry import available_engines, make_engine
+from adapters.registry import available_engines, engine_factory, make_engine
 from cases import strategies as cs
+from cases.properties.variants import without_rotor_inertia
 from refmodel.robot import DHRow, LinkSpec, robot_from_dh
 from refmodel.robot_toml import dump_robot_toml, parse_robot
 from refmodel.validation import REL_TOL, check_inertial
@@ -49,9 +50,13 @@ def test_robots_are_physically_valid_and_round_trip_through_toml(robot):
 @settings(FEW, max_examples=30)
 @given(robot=cs.robots())
 def test_every_engine_accepts_the_robots(robot):
+    """Every engine builds every generated robot; one without joint armature
+    (``models_rotor_inertia = False``) the robot with its rotor inertia set to 0, as the
+    property suite checks it."""
     q = np.zeros(robot.n)
     for name in available_engines():
-        B = np.asarray(make_engine(name, robot).mass_matrix(q))
+        model = robot if getattr(engine_factory(name), "models_rotor_inertia", True) else without_rotor_inertia(robot)
+        B = np.asarray(make_engine(name, model).mass_matrix(q))
         assert np.all(np.isfinite(B))
 
 
