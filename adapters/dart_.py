@@ -76,6 +76,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from adapters.batching import Batchable, Rowwise
 from adapters.christoffel import christoffel_from_bias
+from adapters.protocol import ARMATURE_METHODS
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
@@ -160,8 +161,6 @@ class DartEngine(Batchable):
     derived = frozenset({"coriolis_matrix"})
     #: Methods available for massless links too (they need no inertial data).
     _KINEMATIC = frozenset({"fk", "jacobian", "static_torque"})
-    #: Methods whose value involves the armature k_r^2 I_m, which DART cannot represent.
-    _ARMATURE = frozenset({"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"})
 
     def __init__(self, robot: Robot, rotor_model: str = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -200,7 +199,7 @@ class DartEngine(Batchable):
                 f"{method}: not available in DART for {self.robot.name!r}: massless links "
                 f"{', '.join(self.massless_links)} (DART's forward dynamics needs mass > 0 on every body)"
             )
-        if self.armature_joints and method in self._ARMATURE:
+        if self.armature_joints and method in ARMATURE_METHODS:
             raise NotImplementedError(
                 f"{method}: not available in DART for {self.robot.name!r}: DART 6 joints have no armature "
                 f"(rotor inertia k_r^2 I_m on {', '.join(self.armature_joints)})"

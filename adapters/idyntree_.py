@@ -104,6 +104,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from adapters.batching import Batchable, Rowwise
+from adapters.protocol import ARMATURE_METHODS
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
@@ -214,8 +215,6 @@ class IdyntreeEngine(Batchable):
     models_rotor_inertia = False
     #: Quantities computed by the adapter from iDynTree's outputs rather than read from it.
     derived = frozenset({"forward_dynamics", "kinetic_energy", "potential_energy"})
-    #: Methods whose value contains the armature k_r^2 I_m, which iDynTree cannot represent.
-    _ARMATURE = frozenset({"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"})
 
     def __init__(self, robot: Robot, rotor_model: str = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -273,7 +272,7 @@ class IdyntreeEngine(Batchable):
         return arr
 
     def _available(self, method: str) -> None:
-        if self.armature_reason and method in self._ARMATURE:
+        if self.armature_reason and method in ARMATURE_METHODS:
             raise NotImplementedError(f"{method}: not available in iDynTree: {self.armature_reason}")
 
     def _ok(self, ok: object, call: str) -> None:

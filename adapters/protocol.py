@@ -38,6 +38,12 @@ QUANTITY_METHODS: dict[str, tuple[str, tuple[str, ...]]] = {
 }
 
 
+#: Engine methods whose value contains the joint armature diag(k_r^2 I_m) (Siciliano 7.1.2):
+#: what an engine with ``models_rotor_inertia = False`` cannot give on a robot with rotor
+#: inertia (C, g, bias and U do not contain the constant diagonal term).
+ARMATURE_METHODS = frozenset({"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"})
+
+
 @runtime_checkable
 class Engine(Protocol):
     """What every engine adapter provides (shapes for a robot with n joints)."""

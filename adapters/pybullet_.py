@@ -101,6 +101,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from adapters.batching import Batchable, Rowwise
 from adapters.christoffel import christoffel_from_bias
+from adapters.protocol import ARMATURE_METHODS
 from adapters.registry import UnsupportedRotorModel
 from refmodel._arrays import as_batch
 from refmodel.bodies import BodyState, augmented_inertials
@@ -256,8 +257,6 @@ class PybulletEngine(Batchable):
     #: Quantities computed by the adapter from pybullet's outputs rather than read from it.
     derived = frozenset({"coriolis_matrix", "forward_dynamics", "static_torque", "kinetic_energy",
                          "potential_energy"})
-    #: Methods whose value depends on the joint armature k_r^2 I_m, which pybullet lacks.
-    _ARMATURE = frozenset({"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"})
 
     def __init__(self, robot: Robot, rotor_model: str = "armature", *, batched: bool = False) -> None:
         if rotor_model not in self.rotor_models:
@@ -369,7 +368,7 @@ class PybulletEngine(Batchable):
     def _available(self, method: str) -> None:
         if self._cid is None:
             raise PybulletError(f"pybullet: {method}: the engine for {self.robot.name!r} is closed")
-        if method in self._ARMATURE and self.robot.armature.any():
+        if method in ARMATURE_METHODS and self.robot.armature.any():
             raise NotImplementedError(
                 f"{method}: not available in pybullet for {self.robot.name!r}: pybullet has no joint armature "
                 "(rotor inertia k_r^2 I_m) to represent the rotors"
