@@ -16,22 +16,22 @@ from __future__ import annotations
 
 import dataclasses
 from functools import cache
-from typing import Literal
 
 import numpy as np
 import pytest
 
 dartpy = pytest.importorskip("dartpy")
 
+from adapter_cases import custom_arm, robot_named  # noqa: E402
+
 from adapters.dart_ import DartBuildError, DartEngine  # noqa: E402
 from adapters.protocol import Engine  # noqa: E402
 from adapters.refmodel_ import RefmodelEngine  # noqa: E402
 from adapters.registry import UnsupportedRotorModel, make_engine  # noqa: E402
-from cases.catalog import case_names, resolve_robot  # noqa: E402
+from cases.catalog import case_names  # noqa: E402
 from refmodel import bodies  # noqa: E402
 from refmodel.errors import RobocheckError, ShapeError  # noqa: E402
-from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh  # noqa: E402
-from refmodel.rotations import rpy_matrix  # noqa: E402
+from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, robot_from_dh  # noqa: E402
 from refmodel.sampling import sample_configurations  # noqa: E402
 from refmodel.urdf_writer import robot_to_urdf  # noqa: E402
 
@@ -42,51 +42,19 @@ ABS = 1e-12
 ARMATURE_METHODS = {"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"}
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
-
-
-def _custom(convention: Literal["dh", "mdh"], rotor_inertia: bool = True) -> Robot:
-    """A 5-DOF arm with two prismatic joints, base and tool transforms, oblique gravity,
-    rotors with mass on every joint (joint 1 included: a constant potential offset),
-    viscous and Coulomb friction; ``rotor_inertia=False``: rotor masses only (no armature)."""
-    rows = [
-        DHRow("revolute", 0.1, np.pi / 2, 0.4, 0.2),
-        DHRow("prismatic", 0.05, -np.pi / 2, 0.3, 0.4),
-        DHRow("revolute", 0.35, 0.3, 0.0, -0.3),
-        DHRow("prismatic", 0.0, np.pi / 2, 0.2, 0.1),
-        DHRow("revolute", 0.1, -0.7, 0.15, 0.5),
-    ]
-    specs = [
-        LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
-                 viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
-                 rotor=Rotor(inertia=1e-4 * (i + 1) if rotor_inertia else 0.0,
-                             gear_ratio=(-1) ** i * (30.0 + 10 * i), mass=0.3 + 0.1 * i))
-        for i in range(len(rows))
-    ]
-    suffix = "" if rotor_inertia else "_masses"
-    return robot_from_dh(
-        f"custom_{convention}{suffix}", rows, specs, convention=convention, gravity=(0.5, -1.0, -9.81),
-        base=((0.1, -0.2, 0.3), (0.2, -0.1, 0.4)), tool=((0.02, 0.01, 0.12), (0.3, 0.2, -0.1)),
-    )
-
-
 CUSTOM = {
-    "custom_dh": lambda: _custom("dh"),
-    "custom_mdh": lambda: _custom("mdh"),
-    "custom_dh_masses": lambda: _custom("dh", rotor_inertia=False),
-    "custom_mdh_masses": lambda: _custom("mdh", rotor_inertia=False),
+    "custom_dh": lambda: custom_arm("dh"),
+    "custom_mdh": lambda: custom_arm("mdh"),
+    "custom_dh_rotor_masses": lambda: custom_arm("dh", 0.0),
+    "custom_mdh_rotor_masses": lambda: custom_arm("mdh", 0.0),
 }
 ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def without_armature(robot: Robot) -> Robot:
@@ -149,16 +117,16 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES) -> set[str]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     provided = compare(robot)
     assert provided == (set(QUANTITIES) - ARMATURE_METHODS if robot.armature.any() else set(QUANTITIES))
 
 
-@pytest.mark.parametrize("name", [n for n in ROBOTS if robot_named(n).armature.any()])
+@pytest.mark.parametrize("name", [n for n in ROBOTS if robot_by_name(n).armature.any()])
 def test_armature_is_the_only_missing_term(name: str) -> None:
     """On robots with rotors, DART's B, tau, qdd, T equal the reference's without k_r^2 I_m:
     DART's B + diag(k_r^2 I_m) is the reference B of the armature model."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     bare = without_armature(robot)
     D, R = DartEngine(bare), RefmodelEngine(robot, rotor_model="armature")
     A = np.diag(robot.armature)
@@ -178,7 +146,7 @@ def test_planar_2r_rotors_closed_form() -> None:
     armature DART cannot represent; the rotor mass mm2 on link 1 is there).
     """
     a1, l1, l2, m1, m2, I1, I2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 5
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     with pytest.raises(NotImplementedError, match="DART 6 joints have no armature"):
         DartEngine(robot).mass_matrix([0.4, 0.1])
     D = DartEngine(without_armature(robot))
@@ -190,10 +158,11 @@ def test_planar_2r_rotors_closed_form() -> None:
         np.testing.assert_allclose(D.mass_matrix([0.4, q2]), [[b11, b12], [b12, b22]], rtol=1e-13)
 
 
-@pytest.mark.parametrize("name", ["panda", "stanford_arm", "scara", "custom_dh_masses", "custom_mdh_masses"])
+@pytest.mark.parametrize("name", ["panda", "stanford_arm", "scara", "custom_dh_rotor_masses",
+                                  "custom_mdh_rotor_masses"])
 def test_identities_within_dart(name: str) -> None:
     """B symmetric, T = 1/2 qd^T B qd, tau = J^T gamma, C qd + g = h, fd(id) = qdd, inside DART."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DartEngine(robot)
     for q, qd, qdd, _, w in list(states(robot, seed=2))[:20]:
         B = D.mass_matrix(q)
@@ -209,10 +178,10 @@ def test_identities_within_dart(name: str) -> None:
         np.testing.assert_allclose(D.forward_dynamics(q, qd, tau_id), qdd, rtol=0, atol=1e-8)
 
 
-@pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh_masses"])
+@pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh_rotor_masses"])
 def test_derivative_identities_within_dart(name: str) -> None:
     """Mdot = C + C^T (robots without armature: DART's own B) and g = (dU/dq)^T, central differences."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DartEngine(without_armature(robot))
     h = 1e-6
     for q, qd, *_ in list(states(robot, seed=3))[:10]:
@@ -227,7 +196,7 @@ def test_derivative_identities_within_dart(name: str) -> None:
 
 def test_friction_is_viscous_plus_coulomb() -> None:
     """tau(F_v, F_s) - tau(0, 0) = F_v qd + F_s sgn(qd) exactly, and fd inverts it (sgn(0) = 0)."""
-    robot = robot_named("custom_dh_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     frictionless = dataclasses.replace(
         robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints)
     )
@@ -248,7 +217,7 @@ def test_dart_joint_damping_is_implicit_and_coulomb_friction_absent() -> None:
     """Why the adapter adds friction itself: DART's joint damping d is tau_d = -d (qd + h qdd)
     (h the time step) in forward dynamics and in inverse dynamics withDampingForces=True,
     and its joint Coulomb friction enters neither."""
-    robot = robot_named("custom_dh_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     D = DartEngine(robot)
     s = D.skeleton
     q, qd, qdd, tau, _ = next(states(robot, seed=10))
@@ -278,7 +247,7 @@ def test_wrench_sign_convention() -> None:
     """gamma_e is exerted BY the end-effector: pushing +x with the planar 2R arm stretched
     along x at q = (0, pi/2) needs tau = J^T gamma, the reference's; DART itself, given
     +gamma as an external force ON the body, returns -J^T gamma (the robot feels -gamma)."""
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     D, R = DartEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     q = np.array([0.0, np.pi / 2])
     f = np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
@@ -303,7 +272,7 @@ def test_wrench_sign_convention() -> None:
 
 def test_jacobian_rows_are_reordered() -> None:
     """DART's getWorldJacobian(offset) is [omega; v]; the adapter's is [v; omega]."""
-    robot = robot_named("stanford_arm")
+    robot = robot_by_name("stanford_arm")
     D = DartEngine(robot)
     q = np.array([0.3, -0.5, 0.4, 0.2, 0.7, -0.1])
     J = D.jacobian(q)
@@ -314,7 +283,7 @@ def test_jacobian_rows_are_reordered() -> None:
 
 def test_potential_energy_includes_base_rotor_mass() -> None:
     """DART's U has the world origin as zero level; + the base rotor's constant -m_m1 g0^T p_0."""
-    robot = robot_named("custom_dh_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     assert robot.base_rotor_potential != 0.0
     D, R = DartEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     q = np.array([0.3, 0.1, -0.4, 0.05, 0.9])
@@ -325,7 +294,7 @@ def test_potential_energy_includes_base_rotor_mass() -> None:
 def test_fixed_base_without_free_joint() -> None:
     """The first joint created with parent None hangs on the world (no FreeJoint); DART's URDF
     loader, by contrast, adds a 6-dof FreeJoint under the root unless told FIXED."""
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     D = DartEngine(robot)
     assert D.skeleton.getNumDofs() == robot.n
     assert D.skeleton.getRootJoint().getType() == "RevoluteJoint"
@@ -343,7 +312,7 @@ def test_fixed_base_without_free_joint() -> None:
 
 
 def test_registry_and_rotor_models() -> None:
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     engine = make_engine("adapters.dart_:DartEngine", robot, rotor_model="armature")
     assert isinstance(engine, DartEngine) and isinstance(engine, Engine)
     assert engine.derived == {"coriolis_matrix"} and engine.name == "dart"
@@ -355,7 +324,7 @@ def test_registry_and_rotor_models() -> None:
 
 def test_not_implemented_shows_the_reason() -> None:
     """Armature: the four methods it enters say why; the others are available."""
-    robot = robot_named("puma560")
+    robot = robot_by_name("puma560")
     D = DartEngine(robot)
     q = np.zeros(6)
     with pytest.raises(NotImplementedError) as info:
@@ -402,7 +371,7 @@ def test_build_error_is_one_line() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    D = DartEngine(robot_named("planar_2r"))
+    D = DartEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         D.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -415,7 +384,7 @@ def test_shape_errors_name_the_argument() -> None:
 
 def test_state_does_not_leak_between_calls() -> None:
     """One Skeleton is reused: statics leaves no external force and gravity is restored."""
-    robot = robot_named("custom_dh_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     D = DartEngine(robot)
     q, qd, _, tau, w = next(states(robot, seed=7))
     before, g = D.forward_dynamics(q, qd, tau), D.gravity(q)
@@ -426,7 +395,7 @@ def test_state_does_not_leak_between_calls() -> None:
 
 
 def test_batched_mode_equals_per_sample() -> None:
-    robot = robot_named("custom_mdh_masses")
+    robot = robot_by_name("custom_mdh_rotor_masses")
     D, B = DartEngine(robot), DartEngine(robot, batched=True)
     S = list(states(robot, seed=11))[:6]
     cols = [np.stack(c) for c in zip(*S)]
@@ -439,7 +408,7 @@ def test_batched_mode_equals_per_sample() -> None:
 @pytest.mark.parametrize("name", ["puma560", "planar_2r_rotors", "custom_dh", "custom_mdh", "stanford_arm"])
 def test_body_state_matches_refmodel_augmented_links(name: str) -> None:
     """body_state: DART's bodies are the augmented links of refmodel.bodies (rotor masses in)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DartEngine(robot)
     scale = max(1.0, max(float(np.abs(b.inertia).max()) for b in bodies.augmented_inertials(robot)))
     for q, *_ in list(states(robot, seed=8))[:10]:

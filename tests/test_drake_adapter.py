@@ -18,7 +18,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 from functools import cache
-from typing import TYPE_CHECKING, Any, Literal
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pytest
@@ -37,15 +37,16 @@ else:
     from pydrake.multibody.plant import MultibodyPlant
     from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces, RotationalInertia, SpatialInertia
 
+from adapter_cases import custom_arm, robot_named
+
 from adapters.drake_ import DrakeBuildError, DrakeEngine
 from adapters.protocol import Engine
 from adapters.refmodel_ import RefmodelEngine
 from adapters.registry import UnsupportedRotorModel, make_engine
-from cases.catalog import case_names, resolve_robot
+from cases.catalog import case_names
 from refmodel import bodies
 from refmodel.errors import RobocheckError, ShapeError
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
-from refmodel.rotations import rpy_matrix
 from refmodel.sampling import sample_states
 
 N_SAMPLES = 50
@@ -54,44 +55,14 @@ ABS = 1e-12
 PLUGIN = "adapters.drake_:DrakeEngine"
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
-
-
-def _custom(convention: Literal["dh", "mdh"]) -> Robot:
-    """A 5-DOF arm with two prismatic joints, base and tool transforms, oblique gravity,
-    rotors with mass on every joint (joint 1 included: a constant potential offset;
-    gear ratios of both signs), viscous and Coulomb friction."""
-    rows = [
-        DHRow("revolute", 0.1, np.pi / 2, 0.4, 0.2),
-        DHRow("prismatic", 0.05, -np.pi / 2, 0.3, 0.4),
-        DHRow("revolute", 0.35, 0.3, 0.0, -0.3),
-        DHRow("prismatic", 0.0, np.pi / 2, 0.2, 0.1),
-        DHRow("revolute", 0.1, -0.7, 0.15, 0.5),
-    ]
-    specs = [
-        LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
-                 viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
-                 rotor=Rotor(inertia=1e-4 * (i + 1), gear_ratio=(-1) ** i * (30.0 + 10 * i), mass=0.3 + 0.1 * i))
-        for i in range(len(rows))
-    ]
-    return robot_from_dh(
-        f"custom_{convention}", rows, specs, convention=convention, gravity=(0.5, -1.0, -9.81),
-        base=((0.1, -0.2, 0.3), (0.2, -0.1, 0.4)), tool=((0.02, 0.01, 0.12), (0.3, 0.2, -0.1)),
-    )
-
-
-CUSTOM = {"custom_dh": lambda: _custom("dh"), "custom_mdh": lambda: _custom("mdh")}
+CUSTOM = {"custom_dh": lambda: custom_arm("dh"), "custom_mdh": lambda: custom_arm("mdh")}
 ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, seed: int = 0, n_samples: int = N_SAMPLES):
@@ -134,11 +105,11 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name))
+    compare(robot_by_name(name))
 
 
 def test_full_rotor_model_is_refused() -> None:
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     with pytest.raises(UnsupportedRotorModel, match="full rotor coupling") as info:
         DrakeEngine(robot, rotor_model="full")
     assert isinstance(info.value, RobocheckError)
@@ -147,10 +118,10 @@ def test_full_rotor_model_is_refused() -> None:
 
 
 def test_plugs_in_as_module_attribute() -> None:
-    engine = make_engine(PLUGIN, robot_named("planar_2r"), rotor_model="armature")
+    engine = make_engine(PLUGIN, robot_by_name("planar_2r"), rotor_model="armature")
     assert isinstance(engine, DrakeEngine) and isinstance(engine, Engine)
     assert engine.name == "drake" and engine.derived == {"coriolis_matrix"}
-    batched = make_engine(PLUGIN, robot_named("planar_2r"), batched=True)
+    batched = make_engine(PLUGIN, robot_by_name("planar_2r"), batched=True)
     assert isinstance(batched, DrakeEngine) and batched.batched
 
 
@@ -162,7 +133,7 @@ def test_planar_2r_rotors_closed_form() -> None:
     in b11 and kr2 Im2 in b12 are what a JointActuator's reflected inertia cannot represent).
     """
     a1, l1, l2, m1, m2, I1, I2, k1, k2, Im1, Im2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 100, 100, 0.01, 0.01, 5
-    D = DrakeEngine(robot_named("planar_2r_rotors"))
+    D = DrakeEngine(robot_by_name("planar_2r_rotors"))
     for q2 in np.linspace(-3, 3, 7):
         c2 = np.cos(q2)
         b11 = I1 + m1 * l1**2 + k1**2 * Im1 + I2 + m2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2) + mm2 * a1**2
@@ -175,7 +146,7 @@ def test_wrench_sign_convention() -> None:
     """planar_2r (a1 = a2 = 1) at q = (0, pi/2): p_e = (1, 1, 0). To push on the environment
     with f = (f_x, 0, 0) (exerted BY the end-effector) joint 1 needs -p_e,y f_x = -f_x and
     joint 2 needs -(p_e - p_1)_y f_x = -f_x; a moment mu_z needs mu_z on both joints."""
-    D = DrakeEngine(robot_named("planar_2r"))
+    D = DrakeEngine(robot_by_name("planar_2r"))
     q = np.array([0.0, np.pi / 2])
     np.testing.assert_allclose(D.fk(q)[:3, 3], [1.0, 1.0, 0.0], atol=1e-15)
     np.testing.assert_allclose(D.static_torque(q, [2.0, 0, 0, 0, 0, 0]), [-2.0, -2.0], atol=1e-14)
@@ -186,7 +157,7 @@ def test_wrench_sign_convention() -> None:
 @pytest.mark.parametrize("name", ["panda", "stanford_arm", "puma560", "scara", "custom_dh", "custom_mdh"])
 def test_identities_within_drake(name: str) -> None:
     """T = 1/2 qd^T B qd, tau = J^T gamma, C qd + g = h, fd(id) = qdd, inside Drake."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DrakeEngine(robot)
     for q, qd, qdd, _, w in states(robot, seed=2):
         B = D.mass_matrix(q)
@@ -205,7 +176,7 @@ def test_identities_within_drake(name: str) -> None:
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh"])
 def test_derivative_identities_within_drake(name: str) -> None:
     """Mdot = C + C^T and g = (dU/dq)^T by central differences (error O(h^2))."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DrakeEngine(robot)
     h = 1e-6
     for q, qd, *_ in states(robot, seed=3, n_samples=10):
@@ -223,7 +194,7 @@ def test_drake_conventions_the_adapter_converts() -> None:
     CalcInverseDynamics without force elements = B qdd + C qd (no gravity, no damping), with
     CalcForceElementsContribution = B qdd + C qd + g + F_v qd; Jacobian rows [omega; v];
     reflected rotor inertia k_r^2 I_m on diag(M); T includes it."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     D, R = DrakeEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     plant, ctx = D.plant, D.context
     q, qd, qdd, _, _ = next(states(robot, seed=9))
@@ -253,14 +224,14 @@ def test_default_gravity_is_minus_z() -> None:
     """A MultibodyPlant's gravity defaults to (0, 0, -9.81): a robot with another g0 (the seed's
     vertical-plane arm, g0 = -9.81 y) needs set_gravity_vector, or g(q) is silently wrong."""
     assert np.array_equal(MultibodyPlant(0.0).gravity_field().gravity_vector(), [0.0, 0.0, -9.81])
-    D = DrakeEngine(robot_named("planar_2r"))
+    D = DrakeEngine(robot_by_name("planar_2r"))
     np.testing.assert_array_equal(D.plant.gravity_field().gravity_vector(), [0.0, -9.81, 0.0])
     assert np.abs(D.gravity(np.array([0.3, 0.2]))).max() > 1.0
 
 
 def test_friction_is_viscous_plus_coulomb() -> None:
     """tau(F_v, F_s) - tau(0, 0) = F_v qd + F_s sgn(qd) exactly, and fd inverts it (sgn(0) = 0)."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     frictionless = dataclasses.replace(
         robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints)
     )
@@ -346,14 +317,14 @@ def test_inertia_within_the_file_slack_builds() -> None:
     assert D.inertia_adjustment == pytest.approx(5e-10, rel=1e-6)
     q = np.array([0.3, 0.2])
     np.testing.assert_allclose(D.mass_matrix(q), R.mass_matrix(q), rtol=0, atol=0.12 * 1e-9)
-    assert DrakeEngine(robot_named("puma560")).inertia_adjustment == 0.0
+    assert DrakeEngine(robot_by_name("puma560")).inertia_adjustment == 0.0
 
 
 @pytest.mark.parametrize("name", ["puma560", "planar_2r_rotors", "custom_dh", "custom_mdh", "stanford_arm", "panda"])
 def test_body_state_matches_refmodel_augmented_links(name: str) -> None:
     """body_state: Drake's bodies (as stored after Finalize, so no inertia was changed) are the
     augmented links of refmodel.bodies (rotor masses in)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     D = DrakeEngine(robot)
     scale = max(1.0, max(float(np.abs(b.inertia).max()) for b in bodies.augmented_inertials(robot)))
     for q, *_ in states(robot, seed=8, n_samples=10):
@@ -385,7 +356,7 @@ def test_massless_links_forward_dynamics_not_available() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    D = DrakeEngine(robot_named("planar_2r"))
+    D = DrakeEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         D.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -399,7 +370,7 @@ def test_shape_errors_name_the_argument() -> None:
 def test_state_does_not_leak_between_calls() -> None:
     """One Context is reused: the fixed torque input takes each new value (mutating it
     invalidates the cached derivatives), and statics leaves no force behind."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     D = DrakeEngine(robot)
     q, qd, qdd, tau, w = next(states(robot, seed=7))
     before = D.forward_dynamics(q, qd, np.zeros(robot.n))
@@ -413,7 +384,7 @@ def test_state_does_not_leak_between_calls() -> None:
 
 
 def test_batched_mode_matches_per_sample() -> None:
-    robot = robot_named("custom_mdh")
+    robot = robot_by_name("custom_mdh")
     D, B = DrakeEngine(robot), DrakeEngine(robot, batched=True)
     s = sample_states(robot, 6, seed=10)
     np.testing.assert_array_equal(B.mass_matrix(s.q), np.stack([D.mass_matrix(q) for q in s.q]))

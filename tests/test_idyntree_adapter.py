@@ -22,14 +22,15 @@ import pytest
 
 idt = pytest.importorskip("idyntree.bindings")
 
+from adapter_cases import robot_named, valid_inertial  # noqa: E402
+
 from adapters.idyntree_ import IdyntreeBuildError, IdyntreeEngine  # noqa: E402
 from adapters.protocol import QUANTITY_METHODS, Engine  # noqa: E402
 from adapters.refmodel_ import RefmodelEngine  # noqa: E402
 from adapters.registry import UnsupportedRotorModel, make_engine  # noqa: E402
-from cases.catalog import case_names, resolve_robot  # noqa: E402
+from cases.catalog import case_names  # noqa: E402
 from refmodel.errors import RobocheckError, ShapeError  # noqa: E402
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh  # noqa: E402
-from refmodel.rotations import rpy_matrix  # noqa: E402
 from refmodel.sampling import sample_states  # noqa: E402
 
 N_SAMPLES = 50
@@ -38,10 +39,6 @@ ABS = 1e-12
 ARMATURE_METHODS = {"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"}
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
 
 
 def _custom(convention: Literal["dh", "mdh"], rotor_inertia: float = 0.0) -> Robot:
@@ -57,7 +54,8 @@ def _custom(convention: Literal["dh", "mdh"], rotor_inertia: float = 0.0) -> Rob
     ]
     specs = [
         LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
+                 valid_inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04),
+                                (0.1 * i, -0.2, 0.3)),
                  viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
                  rotor=Rotor(inertia=rotor_inertia * (i + 1), gear_ratio=30.0 + 10 * i, mass=0.3 + 0.1 * i))
         for i in range(len(rows))
@@ -73,8 +71,9 @@ ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, n: int = N_SAMPLES, seed: int = 0):
@@ -119,7 +118,7 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES, seed: int = 0) -> dict[str
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name))
+    compare(robot_by_name(name))
 
 
 def test_rotor_inertia_makes_the_armature_methods_unavailable() -> None:
@@ -135,7 +134,7 @@ def test_rotor_inertia_makes_the_armature_methods_unavailable() -> None:
 
 
 def test_registry_and_protocol() -> None:
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     engine = make_engine("adapters.idyntree_:IdyntreeEngine", robot)
     assert isinstance(engine, IdyntreeEngine) and isinstance(engine, Engine)
     assert engine.name == "idyntree" and engine.rotor_models == ("armature",)
@@ -151,7 +150,7 @@ def test_planar_2r_closed_form() -> None:
     b11 = I1 + m1 l1^2 + I2 + m2 (a1^2 + l2^2 + 2 a1 l2 c2), b12 = I2 + m2 (l2^2 + a1 l2 c2),
     b22 = I2 + m2 l2^2, with planar_2r_rotors' link data and its rotor inertias left out
     (iDynTree has no armature; the rotor mass m_m2 on link 1 adds m_m2 a1^2 to b11)."""
-    base = robot_named("planar_2r_rotors")
+    base = robot_by_name("planar_2r_rotors")
     robot = dataclasses.replace(base, joints=tuple(
         dataclasses.replace(j, rotor=dataclasses.replace(j.rotor, inertia=0.0)) if j.rotor else j
         for j in base.joints))
@@ -167,7 +166,7 @@ def test_planar_2r_closed_form() -> None:
 
 def test_friction_is_added_by_the_adapter() -> None:
     """tau(F_v, F_s) - tau(0, 0) = F_v qd + F_s sgn(qd) exactly (sgn(0) = 0), and qdd inverts tau."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     frictionless = dataclasses.replace(
         robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints))
     assert robot.F_v.all() and robot.F_s.all()
@@ -189,7 +188,7 @@ def test_wrench_sign_convention() -> None:
     (2, 0, 0)) exerted on the environment along +y: tau = J^T gamma = [2 f, f] (joints push
     the tip towards +y); and a pure moment mu_z gives [mu, mu].
     """
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     E = IdyntreeEngine(robot)
     q = np.zeros(2)
     np.testing.assert_allclose(E.fk(q)[:3, 3], [2.0, 0.0, 0.0], atol=1e-15)
@@ -201,7 +200,7 @@ def test_wrench_sign_convention() -> None:
 def test_identities_within_idyntree(name: str) -> None:
     """Inside iDynTree: B symmetric, C qd + g = h, Mdot = C + C^T (central differences),
     static torque = J^T gamma, forward dynamics inverts inverse dynamics."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     E = IdyntreeEngine(robot)
     h = 1e-6
     for q, qd, qdd, _, w in states(robot, 10, seed=2):
@@ -219,7 +218,7 @@ def test_identities_within_idyntree(name: str) -> None:
 
 def test_joint_order_is_mapped_by_name() -> None:
     """The DOF of each robocheck joint is looked up by joint name (the identity for a chain)."""
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     E = IdyntreeEngine(robot)
     model = E.kd.model()
     np.testing.assert_array_equal(E.dof, np.arange(robot.n))
@@ -232,7 +231,7 @@ def test_permuted_path_agrees() -> None:
     """The general (fancy-indexed) DOF mapping, forced on with the identity permutation,
     gives the same numbers as the in-order fast path (iDynTree numbers a chain built in
     order in that order, so the general path is otherwise not exercised)."""
-    robot = robot_named("custom_mdh")
+    robot = robot_by_name("custom_mdh")
     fast, general = IdyntreeEngine(robot), IdyntreeEngine(robot)
     general._in_order = False
     general._base_dof = general._perm
@@ -247,7 +246,7 @@ def test_permuted_path_agrees() -> None:
 def test_fixed_base_set_robot_state_overload_is_the_floating_one_at_rest() -> None:
     """setRobotState(s, s_dot, g) equals setRobotState(identity, s, 0, s_dot, g) (the adapter
     uses the former: the five-argument numpy overload costs ~50 us in SWIG's dispatch)."""
-    robot = robot_named("panda")
+    robot = robot_by_name("panda")
     E = IdyntreeEngine(robot)
     q, qd, *_ = next(states(robot, 1, seed=12))
     g = np.asarray(robot.gravity, dtype=float)
@@ -276,7 +275,7 @@ def test_spatial_inertia_constructor_takes_the_inertia_about_the_link_origin() -
 
 def test_free_floating_sizes_and_mixed_representation() -> None:
     """KinDynComputations is free-floating: J is 6 x (6 + n), M (6 + n)^2; MIXED is set explicitly."""
-    robot = robot_named("panda")
+    robot = robot_by_name("panda")
     E = IdyntreeEngine(robot)
     assert E.kd.getFrameVelocityRepresentation() == idt.MIXED_REPRESENTATION
     assert E.kd.getNrOfDegreesOfFreedom() == robot.n
@@ -288,7 +287,7 @@ def test_free_floating_sizes_and_mixed_representation() -> None:
 def test_swig_reference_into_a_temporary_is_garbage() -> None:
     """kd.getWorldTransform(i).getPosition() points into the freed temporary Transform
     (SWIG); the adapter converts temporaries by value (asHomogeneousTransform)."""
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     E = IdyntreeEngine(robot)
     q = np.array([0.3, -0.5, 0.7, 0.1, 0.9, -0.4])
     want = RefmodelEngine(robot, rotor_model="armature").fk(q)[:3, 3]
@@ -301,7 +300,7 @@ def test_swig_reference_into_a_temporary_is_garbage() -> None:
 def test_external_wrench_is_on_the_link_in_world_axes_about_its_origin() -> None:
     """generalizedExternalForces in MIXED: f_L on link L, world axes, moment about L's origin;
     returns -J_L^T f_L. With f_L on the last body at its origin: -J_n^T f_L."""
-    robot = robot_named("custom_mdh")
+    robot = robot_by_name("custom_mdh")
     E = IdyntreeEngine(robot)
     q = np.array([0.3, 0.1, -0.4, 0.05, 0.9])
     E._state(q)
@@ -319,7 +318,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
     """body_state, read back from KinDynComputations' model (link poses, and each link's
     SpatialInertia with the tensor about the centre of mass), equals the reference's augmented
     bodies (link + rotor mass of the next joint) to 1e-12 of each field's magnitude."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     E, R = IdyntreeEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     for q, *_ in list(states(robot, seed=5))[:10]:
         got, want = E.body_state(q), R.body_state(q)
@@ -333,7 +332,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
 def test_body_state_tensor_is_about_the_centre_of_mass() -> None:
     """The stored SpatialInertia tensor is about the link origin; body_state uses the one about
     the centre of mass (for a link with an offset centre of mass the two differ)."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     E = IdyntreeEngine(robot)
     q = np.zeros(robot.n)
     state = E.body_state(q)
@@ -350,7 +349,7 @@ def test_body_state_tensor_is_about_the_centre_of_mass() -> None:
 
 def test_build_error_is_one_line() -> None:
     """Two joints with the same name: iDynTree's Model.addJoint refuses the second one."""
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     twin = dataclasses.replace(robot, joints=tuple(dataclasses.replace(j, name="joint") for j in robot.joints))
     with pytest.raises(IdyntreeBuildError, match="addJoint") as info:
         IdyntreeEngine(twin)
@@ -369,7 +368,7 @@ def test_massless_link_is_accepted() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    E = IdyntreeEngine(robot_named("planar_2r"))
+    E = IdyntreeEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         E.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -379,7 +378,7 @@ def test_shape_errors_name_the_argument() -> None:
 
 
 def test_batched_mode_equals_per_sample_calls() -> None:
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     E, B = IdyntreeEngine(robot), IdyntreeEngine(robot, batched=True)
     s = sample_states(robot, 7, 9)
     whole = {"q": s.q, "qd": s.qd, "qdd": s.qdd, "tau": s.tau, "wrench": s.wrench}
@@ -391,7 +390,7 @@ def test_batched_mode_equals_per_sample_calls() -> None:
 
 def test_state_does_not_leak_between_calls() -> None:
     """The one KinDynComputations is reused: a static torque leaves no wrench behind."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     E = IdyntreeEngine(robot)
     q, qd, qdd, _, w = next(states(robot, 1, seed=7))
     before = E.inverse_dynamics(q, qd, qdd)

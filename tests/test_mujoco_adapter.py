@@ -20,6 +20,7 @@ from functools import cache
 
 import numpy as np
 import pytest
+from adapter_cases import custom_arm, robot_named
 
 from adapters.mujoco_ import MujocoBuildError, MujocoEngine
 from adapters.protocol import Engine
@@ -29,7 +30,7 @@ from cases.catalog import case_names, resolve_robot
 from refmodel import bodies, kinematics, lagrange
 from refmodel.errors import RobocheckError, ShapeError
 from refmodel.inertia import principal_axes
-from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
+from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, robot_from_dh
 from refmodel.rotations import rpy_matrix
 from refmodel.sampling import sample_configurations
 
@@ -38,44 +39,14 @@ REL = 1e-10
 ABS = 1e-12
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
-
-
-def _custom(convention: str) -> Robot:
-    """A 5-DOF arm with two prismatic joints, base and tool transforms, oblique gravity,
-    rotors with mass on every joint (joint 1 included: a constant potential offset),
-    viscous and Coulomb friction."""
-    rows = [
-        DHRow("revolute", 0.1, np.pi / 2, 0.4, 0.2),
-        DHRow("prismatic", 0.05, -np.pi / 2, 0.3, 0.4),
-        DHRow("revolute", 0.35, 0.3, 0.0, -0.3),
-        DHRow("prismatic", 0.0, np.pi / 2, 0.2, 0.1),
-        DHRow("revolute", 0.1, -0.7, 0.15, 0.5),
-    ]
-    specs = [
-        LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
-                 viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
-                 rotor=Rotor(inertia=1e-4 * (i + 1), gear_ratio=(-1) ** i * (30.0 + 10 * i), mass=0.3 + 0.1 * i))
-        for i in range(len(rows))
-    ]
-    return robot_from_dh(
-        f"custom_{convention}", rows, specs, convention=convention, gravity=(0.5, -1.0, -9.81),
-        base=((0.1, -0.2, 0.3), (0.2, -0.1, 0.4)), tool=((0.02, 0.01, 0.12), (0.3, 0.2, -0.1)),
-    )
-
-
-CUSTOM = {"custom_dh": lambda: _custom("dh"), "custom_mdh": lambda: _custom("mdh")}
+CUSTOM = {"custom_dh": lambda: custom_arm("dh"), "custom_mdh": lambda: custom_arm("mdh")}
 ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, seed: int = 0):
@@ -120,11 +91,11 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name))
+    compare(robot_by_name(name))
 
 
 def test_full_rotor_model_is_refused() -> None:
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     with pytest.raises(UnsupportedRotorModel, match="full rotor coupling") as info:
         MujocoEngine(robot, rotor_model="full")
     assert isinstance(info.value, RobocheckError)
@@ -134,9 +105,9 @@ def test_full_rotor_model_is_refused() -> None:
 
 def test_registry_builds_the_engine() -> None:
     assert "mujoco" in available_engines()
-    engine = make_engine("mujoco", robot_named("planar_2r"))
+    engine = make_engine("mujoco", robot_by_name("planar_2r"))
     assert isinstance(engine, MujocoEngine) and isinstance(engine, Engine)
-    assert isinstance(make_engine("mujoco", robot_named("planar_2r"), rotor_model="armature"), MujocoEngine)
+    assert isinstance(make_engine("mujoco", robot_by_name("planar_2r"), rotor_model="armature"), MujocoEngine)
     assert engine.derived == {"coriolis_matrix"}
 
 
@@ -148,7 +119,7 @@ def test_planar_2r_rotors_closed_form() -> None:
     in b11 and kr2 Im2 in b12 are what MuJoCo's armature cannot represent).
     """
     a1, l1, l2, m1, m2, I1, I2, k1, k2, Im1, Im2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 100, 100, 0.01, 0.01, 5
-    M = MujocoEngine(robot_named("planar_2r_rotors"))
+    M = MujocoEngine(robot_by_name("planar_2r_rotors"))
     for q2 in np.linspace(-3, 3, 7):
         c2 = np.cos(q2)
         b11 = I1 + m1 * l1**2 + k1**2 * Im1 + I2 + m2 * (a1**2 + l2**2 + 2 * a1 * l2 * c2) + mm2 * a1**2
@@ -162,7 +133,7 @@ def test_identities_within_mujoco(name: str) -> None:
     """T = 1/2 qd^T B qd, tau = J^T gamma, C qd + g = h, fd(id) = qdd, inside MuJoCo."""
     if name not in ROBOTS:
         pytest.skip(f"{name} not bundled here")
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     M = MujocoEngine(robot)
     for q, qd, qdd, _, w in states(robot, seed=2):
         B = M.mass_matrix(q)
@@ -181,7 +152,7 @@ def test_identities_within_mujoco(name: str) -> None:
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh"])
 def test_derivative_identities_within_mujoco(name: str) -> None:
     """Mdot = C + C^T and g = (dU/dq)^T by central differences (error O(h^2))."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     M = MujocoEngine(robot)
     h = 1e-6
     for q, qd, *_ in list(states(robot, seed=3))[:10]:
@@ -196,7 +167,7 @@ def test_derivative_identities_within_mujoco(name: str) -> None:
 
 def test_friction_is_viscous_plus_coulomb() -> None:
     """tau(F_v, F_s) - tau(0, 0) = F_v qd + F_s sgn(qd) exactly, and fd inverts it (sgn(0) = 0)."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     frictionless = dataclasses.replace(
         robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints)
     )
@@ -258,7 +229,7 @@ coulomb_friction = 1.5
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_per_link_quantities_match_refmodel(name: str) -> None:
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     M = MujocoEngine(robot)
     m = np.array([lk.inertial.mass for lk in robot.links])
     I_c = np.stack([lk.inertial.inertia for lk in robot.links])
@@ -277,7 +248,7 @@ def test_per_link_quantities_match_refmodel(name: str) -> None:
 
 def test_bodies_include_rotor_masses() -> None:
     """include_rotors=True: body i = link i + rotor mass of joint i+1 at p_i (the base rotor is dropped)."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     M = MujocoEngine(robot)
     q = np.array([0.3, 0.1, -0.4, 0.05, 0.9])
     sp = M.link_spatial_inertia(q, include_rotors=True)
@@ -370,7 +341,7 @@ def test_massless_links_give_kinematics_only() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    M = MujocoEngine(robot_named("planar_2r"))
+    M = MujocoEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         M.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -383,7 +354,7 @@ def test_shape_errors_name_the_argument() -> None:
 
 def test_state_does_not_leak_between_calls() -> None:
     """One MjData is reused: a forward-dynamics call leaves no applied force behind."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     M = MujocoEngine(robot)
     q, qd, _, tau, _ = next(states(robot, seed=7))
     before = M.forward_dynamics(q, qd, np.zeros(robot.n))
@@ -397,7 +368,7 @@ def test_state_does_not_leak_between_calls() -> None:
 @pytest.mark.parametrize("name", ["puma560", "planar_2r_rotors", "custom_dh", "custom_mdh", "stanford_arm"])
 def test_body_state_matches_refmodel_augmented_links(name: str) -> None:
     """body_state: MuJoCo's bodies are the augmented links of refmodel.bodies (rotor masses in)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     M = MujocoEngine(robot)
     scale = max(1.0, max(float(np.abs(b.inertia).max()) for b in bodies.augmented_inertials(robot)))
     for q, *_ in list(states(robot, seed=8))[:10]:

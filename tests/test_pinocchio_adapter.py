@@ -19,15 +19,15 @@ from functools import cache
 import numpy as np
 import pinocchio as pin
 import pytest
+from adapter_cases import robot_named, valid_inertial
 
 from adapters.pinocchio_ import PinocchioEngine, PinocchioError, _translate
 from adapters.refmodel_ import RefmodelEngine
 from adapters.registry import UnsupportedRotorModel, make_engine
-from cases.catalog import case_names, resolve_robot
+from cases.catalog import case_names
 from refmodel import kinematics, lagrange
 from refmodel.errors import RobocheckError, ShapeError
-from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
-from refmodel.rotations import rpy_matrix
+from refmodel.robot import DHRow, LinkSpec, Robot, Rotor, robot_from_dh
 from refmodel.sampling import sample_configurations
 
 N_SAMPLES = 50
@@ -35,11 +35,6 @@ REL = 1e-10
 ABS = 1e-12
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
 
 
 def _custom(convention: str) -> Robot:
@@ -54,7 +49,8 @@ def _custom(convention: str) -> Robot:
     ]
     specs = [
         LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
+                 valid_inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04),
+                                (0.1 * i, -0.2, 0.3)),
                  viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * i,
                  rotor=Rotor(inertia=1e-4 * (i + 1), gear_ratio=(-1) ** i * (30.0 + 10 * i), mass=0.3 + 0.1 * i))
         for i in range(len(rows))
@@ -71,8 +67,9 @@ ROTOR_ROBOTS = ["planar_2r_rotors", "puma560", *CUSTOM]
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, seed: int = 0):
@@ -116,17 +113,17 @@ def compare(robot: Robot, rotor_model: str) -> dict[str, float]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name), "armature")
+    compare(robot_by_name(name), "armature")
 
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_full(name: str) -> None:
-    compare(robot_named(name), "full")
+    compare(robot_by_name(name), "full")
 
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_per_link_quantities_match_refmodel(name: str) -> None:
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PinocchioEngine(robot)
     m = np.array([lk.inertial.mass for lk in robot.links])
     I_c = np.stack([lk.inertial.inertia for lk in robot.links])
@@ -148,7 +145,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
     """Augmented bodies (link + rotor mass of the next joint) as the reference computes them."""
     if name not in ROBOTS:
         pytest.skip(f"{name} not bundled here")
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P, R = PinocchioEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     for q, *_ in list(states(robot, seed=5))[:10]:
         a, b = P.body_state(q), R.body_state(q)
@@ -159,7 +156,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
 
 def test_bodies_include_rotor_masses() -> None:
     """include_rotors=True: body i = link i + rotor mass of joint i+1 (the base rotor is dropped)."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     P = PinocchioEngine(robot)
     sp = P.link_spatial_inertia(np.zeros(robot.n), include_rotors=True)
     extra = [robot.joints[i + 1].rotor.mass for i in range(robot.n - 1)] + [0.0]
@@ -175,7 +172,7 @@ def test_planar_2r_rotors_closed_form(rotor_model: str) -> None:
     model keeps only the diagonal kr^2 Im of the rotors (drops Im2 in b11 and kr2 Im2 in b12).
     """
     a1, l1, l2, m1, m2, I1, I2, k1, k2, Im1, Im2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 100, 100, 0.01, 0.01, 5
-    P = PinocchioEngine(robot_named("planar_2r_rotors"), rotor_model=rotor_model)
+    P = PinocchioEngine(robot_by_name("planar_2r_rotors"), rotor_model=rotor_model)
     full = rotor_model == "full"
     for q2 in np.linspace(-3, 3, 7):
         c2 = np.cos(q2)
@@ -193,7 +190,7 @@ def test_identities_within_pinocchio(name: str, rotor_model: str) -> None:
     """T = 1/2 qd^T B qd, tau = J^T gamma, C qd + g = h, fd(id) = qdd, inside Pinocchio."""
     if name not in case_names() + list(CUSTOM):
         pytest.skip(f"{name} not bundled here")
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PinocchioEngine(robot, rotor_model=rotor_model)
     for q, qd, qdd, _, w in states(robot, seed=2):
         B = P.mass_matrix(q)
@@ -212,7 +209,7 @@ def test_identities_within_pinocchio(name: str, rotor_model: str) -> None:
 @pytest.mark.parametrize("name", ["puma560", "custom_dh", "custom_mdh"])
 def test_derivative_identities_within_pinocchio(name: str, rotor_model: str) -> None:
     """Mdot = C + C^T and g = (dU/dq)^T by central differences (error O(h^2))."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PinocchioEngine(robot, rotor_model=rotor_model)
     h = 1e-5
     for q, qd, *_ in list(states(robot, seed=3))[:10]:
@@ -228,7 +225,7 @@ def test_derivative_identities_within_pinocchio(name: str, rotor_model: str) -> 
 
 def test_friction_is_added_by_the_adapter() -> None:
     """tau = rnea + F_v qd + F_s sgn(qd): Pinocchio ignores friction, the adapter adds it."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     P = PinocchioEngine(robot)
     q, qd, qdd = np.full(robot.n, 0.3), np.array([1.0, -2.0, 0.5, -0.1, 0.2]), np.zeros(robot.n)
     Fv = np.array([j.viscous_friction for j in robot.joints])
@@ -239,7 +236,7 @@ def test_friction_is_added_by_the_adapter() -> None:
 
 def test_potential_energy_includes_base_rotor_mass() -> None:
     """The rotor mass on the fixed base is out of the model; its constant U is added back."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     P = PinocchioEngine(robot)
     q = np.zeros(robot.n)
     raw = pin.computePotentialEnergy(P.model, P.data, q)
@@ -251,7 +248,7 @@ def test_potential_energy_includes_base_rotor_mass() -> None:
                    "(rotor on a body with >= 2 moving ancestors); the adapter works around it")
 def test_raw_coriolis_matrix_with_mimic_joints() -> None:
     """Documents the Pinocchio 4.1 bug the adapter works around (XPASS once fixed upstream)."""
-    P = PinocchioEngine(robot_named("puma560"), rotor_model="full")
+    P = PinocchioEngine(robot_by_name("puma560"), rotor_model="full")
     rng = np.random.default_rng(4)
     q, qd = rng.normal(size=6), rng.normal(size=6)
     C = pin.computeCoriolisMatrix(P.model, P.data, q, qd)
@@ -260,7 +257,7 @@ def test_raw_coriolis_matrix_with_mimic_joints() -> None:
 
 
 def test_registry_and_rotor_models() -> None:
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     e = make_engine("pinocchio", robot)
     assert isinstance(e, PinocchioEngine) and e.name == "pinocchio" and e.rotor_model == "armature"
     assert make_engine("pinocchio", robot, rotor_model="full").rotor_model == "full"
@@ -272,14 +269,14 @@ def test_registry_and_rotor_models() -> None:
 
 
 def test_armature_values() -> None:
-    robot = robot_named("puma560")
+    robot = robot_by_name("puma560")
     P = PinocchioEngine(robot)
     np.testing.assert_allclose(P.model.armature, [j.rotor.gear_ratio**2 * j.rotor.inertia for j in robot.joints])
     assert np.all(PinocchioEngine(robot, rotor_model="full").model.armature == 0)
 
 
 def test_shape_errors_name_the_argument() -> None:
-    robot = robot_named("planar_3r")
+    robot = robot_by_name("planar_3r")
     P = PinocchioEngine(robot)
     with pytest.raises(ShapeError, match="q"):
         P.fk(np.zeros(2))
@@ -293,7 +290,7 @@ def test_pinocchio_exceptions_are_translated() -> None:
     with pytest.raises(PinocchioError, match="crba: boom") as info, _translate("crba"):
         raise RuntimeError("boom")
     assert isinstance(info.value, RobocheckError) and isinstance(info.value.__cause__, RuntimeError)
-    P = PinocchioEngine(robot_named("planar_3r"))
+    P = PinocchioEngine(robot_by_name("planar_3r"))
     msg = "crba: wrong argument size: expected 3, got 2"
     with pytest.raises(PinocchioError, match=msg) as info, _translate("crba"):
         pin.crba(P.model, P.data, np.zeros(2))

@@ -22,21 +22,22 @@ import gc
 import os
 import tempfile
 from functools import cache
-from typing import Literal
 
 import numpy as np
 import pytest
 
 p = pytest.importorskip("pybullet")
 
+from adapter_cases import custom_arm, robot_named, valid_inertial  # noqa: E402
+
 from adapters import pybullet_  # noqa: E402
 from adapters.protocol import Engine  # noqa: E402
 from adapters.pybullet_ import PybulletBuildError, PybulletEngine, PybulletError  # noqa: E402
 from adapters.refmodel_ import RefmodelEngine  # noqa: E402
 from adapters.registry import UnsupportedRotorModel, make_engine  # noqa: E402
-from cases.catalog import case_names, resolve_robot  # noqa: E402
+from cases.catalog import case_names  # noqa: E402
 from refmodel.errors import RobocheckError, ShapeError  # noqa: E402
-from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh  # noqa: E402
+from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, robot_from_dh  # noqa: E402
 from refmodel.rotations import rpy_matrix  # noqa: E402
 from refmodel.sampling import sample_states  # noqa: E402
 from refmodel.urdf_writer import robot_to_urdf  # noqa: E402
@@ -48,51 +49,19 @@ ENGINE = "adapters.pybullet_:PybulletEngine"
 ARMATURE_METHODS = {"mass_matrix", "inverse_dynamics", "forward_dynamics", "kinetic_energy"}
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
-
-
-def _custom(convention: Literal["dh", "mdh"], rotor_inertia: float = 1e-4) -> Robot:
-    """A 5-DOF arm with two prismatic joints, base and tool transforms, oblique gravity,
-    rotors with mass on every joint (joint 1 included: a constant potential offset),
-    viscous and Coulomb friction. ``rotor_inertia=0``: rotor masses without armature."""
-    rows = [
-        DHRow("revolute", 0.1, np.pi / 2, 0.4, 0.2),
-        DHRow("prismatic", 0.05, -np.pi / 2, 0.3, 0.4),
-        DHRow("revolute", 0.35, 0.3, 0.0, -0.3),
-        DHRow("prismatic", 0.0, np.pi / 2, 0.2, 0.1),
-        DHRow("revolute", 0.1, -0.7, 0.15, 0.5),
-    ]
-    specs = [
-        LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
-                 viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
-                 rotor=Rotor(inertia=rotor_inertia * (i + 1), gear_ratio=(-1) ** i * (30.0 + 10 * i),
-                             mass=0.3 + 0.1 * i))
-        for i in range(len(rows))
-    ]
-    suffix = "" if rotor_inertia else "_rotor_masses"
-    return robot_from_dh(
-        f"custom_{convention}{suffix}", rows, specs, convention=convention, gravity=(0.5, -1.0, -9.81),
-        base=((0.1, -0.2, 0.3), (0.2, -0.1, 0.4)), tool=((0.02, 0.01, 0.12), (0.3, 0.2, -0.1)),
-    )
-
-
 CUSTOM = {
-    "custom_dh": lambda: _custom("dh"),
-    "custom_mdh": lambda: _custom("mdh"),
-    "custom_dh_rotor_masses": lambda: _custom("dh", 0.0),
-    "custom_mdh_rotor_masses": lambda: _custom("mdh", 0.0),
+    "custom_dh": lambda: custom_arm("dh"),
+    "custom_mdh": lambda: custom_arm("mdh"),
+    "custom_dh_rotor_masses": lambda: custom_arm("dh", 0.0),
+    "custom_mdh_rotor_masses": lambda: custom_arm("mdh", 0.0),
 }
 ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, seed: int = 0, n_samples: int = N_SAMPLES):
@@ -145,19 +114,19 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name))
+    compare(robot_by_name(name))
 
 
 def test_registry_plugin_and_protocol() -> None:
-    engine = make_engine(ENGINE, robot_named("planar_2r"), rotor_model="armature")
+    engine = make_engine(ENGINE, robot_by_name("planar_2r"), rotor_model="armature")
     assert isinstance(engine, PybulletEngine) and isinstance(engine, Engine)
     assert PybulletEngine.models_rotor_inertia is False  # the property suite zeroes I_m for it
     assert engine.derived == {"coriolis_matrix", "forward_dynamics", "static_torque", "kinetic_energy",
                               "potential_energy"}
     with pytest.raises(UnsupportedRotorModel):
-        make_engine(ENGINE, robot_named("planar_2r"), rotor_model="full")
+        make_engine(ENGINE, robot_by_name("planar_2r"), rotor_model="full")
     with pytest.raises(UnsupportedRotorModel, match="no rotor inertia") as info:
-        PybulletEngine(robot_named("planar_2r"), rotor_model="full")
+        PybulletEngine(robot_by_name("planar_2r"), rotor_model="full")
     assert isinstance(info.value, RobocheckError)
 
 
@@ -174,7 +143,7 @@ def test_planar_2r_rotors_closed_form() -> None:
     b12 = I2 + m2 (l2^2 + a1 l2 c2), b22 = I2 + m2 l2^2. With the rotor inertias the
     engine says "not available" instead."""
     a1, l1, l2, m1, m2, I1, I2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 5
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     P = PybulletEngine(_without_rotor_inertia(robot))
     for q2 in np.linspace(-3, 3, 7):
         c2 = np.cos(q2)
@@ -192,7 +161,7 @@ def test_not_available_reason_reaches_the_report() -> None:
     from reports.crosscheck import engine_values
     from reports.tolerances import NOT_AVAILABLE
 
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     states = sample_states(robot, 3, seed=0)
     for engine in (PybulletEngine(robot), PybulletEngine(robot, batched=True)):
         for quantity in ("M", "tau", "qdd", "T"):
@@ -206,7 +175,7 @@ def test_not_available_reason_reaches_the_report() -> None:
 @pytest.mark.parametrize("name", ["panda", "stanford_arm", "scara", "custom_dh_rotor_masses", "custom_mdh"])
 def test_identities_within_pybullet(name: str) -> None:
     """tau = J^T gamma, C qd + g = h, fd(id) = qdd, T = 1/2 qd^T B qd, B symmetric, inside pybullet."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PybulletEngine(robot)
     dynamic = not robot.armature.any()
     for q, qd, qdd, _, w in states(robot, seed=2, n_samples=20):
@@ -227,7 +196,7 @@ def test_identities_within_pybullet(name: str) -> None:
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh_rotor_masses", "custom_mdh"])
 def test_derivative_identities_within_pybullet(name: str) -> None:
     """Mdot = C + C^T (where B is available) and g = (dU/dq)^T by central differences (error O(h^2))."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PybulletEngine(robot)
     h = 1e-6
     for q, qd, *_ in states(robot, seed=3, n_samples=10):
@@ -243,7 +212,7 @@ def test_derivative_identities_within_pybullet(name: str) -> None:
 
 def test_friction_is_viscous_plus_coulomb() -> None:
     """tau(F_v, F_s) - tau(0, 0) = F_v qd + F_s sgn(qd) exactly, and fd inverts it (sgn(0) = 0)."""
-    robot = robot_named("custom_dh_rotor_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     frictionless = dataclasses.replace(
         robot, joints=tuple(dataclasses.replace(j, viscous_friction=0.0, coulomb_friction=0.0) for j in robot.joints)
     )
@@ -264,12 +233,12 @@ def test_wrench_sign_by_virtual_work() -> None:
     """gamma_e exerted BY the end-effector: tau_i = f . dp_e/dq_i + mu . omega_i (virtual work,
     Siciliano 3.8.1), with dp_e/dq_i and the rotation from central differences of fk; on the
     planar 2R arm a pull f = (1, 0, 0) gives tau = (-a1 s1 - a2 s12, -a2 s12)."""
-    robot = robot_named("planar_2r")
+    robot = robot_by_name("planar_2r")
     P = PybulletEngine(robot)
     q = np.array([0.3, 0.8])
     tau = P.static_torque(q, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
     np.testing.assert_allclose(tau, [-np.sin(0.3) - np.sin(1.1), -np.sin(1.1)], rtol=0, atol=1e-14)
-    robot = robot_named("custom_mdh")
+    robot = robot_by_name("custom_mdh")
     P = PybulletEngine(robot)
     h = 1e-6
     for q, _, _, _, w in states(robot, seed=9, n_samples=5):
@@ -309,7 +278,7 @@ def test_pybullet_zeroes_an_invalid_tensor_silently() -> None:
 def test_load_failure_is_a_one_line_build_error(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(pybullet_, "pybullet_urdf", lambda robot: ("<robot name='x'><link", 0.0))
     with pytest.raises(PybulletBuildError, match="planar_2r: pybullet could not load") as info:
-        PybulletEngine(robot_named("planar_2r"))
+        PybulletEngine(robot_by_name("planar_2r"))
     assert isinstance(info.value.__cause__, p.error) and "\n" not in str(info.value)
 
 
@@ -352,7 +321,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
     """body_state as pybullet holds the bodies (link frames, augmented masses with the rotor
     masses, world COMs, world-axes tensors about them) = the reference's, to 1e-12 of each
     field's magnitude; available with rotor inertia (no armature enters it)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     P = PybulletEngine(robot)
     R = RefmodelEngine(robot, rotor_model="armature")
     for q in sample_states(robot, 10, seed=5).q:
@@ -367,7 +336,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
 def test_body_state_reads_pybullet_and_massless_bodies() -> None:
     """The values are read from pybullet's model at the call: a mass changed inside pybullet
     (changeDynamics) shows up; a massless body gives mass 0, zero tensor, COM at the body origin."""
-    robot = robot_named("puma560")
+    robot = robot_by_name("puma560")
     P = PybulletEngine(robot)
     q = np.full(robot.n, 0.3)
     p.changeDynamics(P.body, P._com[2], mass=123.0, physicsClientId=P._cid)
@@ -384,7 +353,7 @@ def test_body_state_reads_pybullet_and_massless_bodies() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    P = PybulletEngine(robot_named("planar_2r"))
+    P = PybulletEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         P.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -396,7 +365,7 @@ def test_shape_errors_name_the_argument() -> None:
 
 
 def test_batched_mode_matches_per_sample() -> None:
-    robot = robot_named("custom_dh_rotor_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     P, Pb = PybulletEngine(robot), PybulletEngine(robot, batched=True)
     s = sample_states(robot, 6, seed=10)
     Q = s.q.reshape(2, 3, -1)
@@ -410,7 +379,7 @@ def test_batched_mode_matches_per_sample() -> None:
 def test_state_does_not_leak_and_clients_are_reused() -> None:
     """C switches gravity off and back on; a closed engine refuses to evaluate; its client goes
     back to the pool (reset) and the next engine takes it instead of connecting anew."""
-    robot = robot_named("custom_mdh")
+    robot = robot_by_name("custom_mdh")
     P = PybulletEngine(robot)
     q, qd, *_ = next(states(robot, seed=7))
     g = P.gravity(q)
@@ -422,7 +391,7 @@ def test_state_does_not_leak_and_clients_are_reused() -> None:
     with pytest.raises(PybulletError, match="closed"):
         P.gravity(q)
     assert cid in pybullet_._IDLE_CLIENTS
-    P2 = PybulletEngine(robot_named("planar_2r"))
+    P2 = PybulletEngine(robot_by_name("planar_2r"))
     assert P2._cid == cid and p.getNumBodies(physicsClientId=cid) == 1
     del P2
     gc.collect()
@@ -460,7 +429,7 @@ def test_fact_inertia_from_file_and_own_diagonalisation() -> None:
     """Without URDF_USE_INERTIA_FROM_FILE pybullet's B is far off (>1%); with it but the tensors
     as the writer gives them (off-diagonal), pybullet's own diagonalisation loses >1e-12 of the
     Panda's B, which the adapter's principal-axes URDF avoids (<1e-14)."""
-    robot = robot_named("panda")
+    robot = robot_by_name("panda")
     q = next(states(robot))[0]
     B_ref = RefmodelEngine(robot, rotor_model="armature").mass_matrix(q)
     text = robot_to_urdf(robot, friction=False)
@@ -475,7 +444,7 @@ def test_fact_inertia_from_file_and_own_diagonalisation() -> None:
 
 def test_fact_link_frames_are_float32_com_frames_double() -> None:
     """getLinkState's URDF link frame (entries 4, 5) is float32, the COM frame (0, 1) double."""
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     body, cid = _raw_load(robot_to_urdf(robot, friction=False))
     q = next(states(robot))[0]
     for j, x in enumerate(q):
@@ -492,7 +461,7 @@ def test_fact_jacobian_local_position_axes() -> None:
     in the axes of the link's centre-of-mass frame: at 0 it gives the link frame origin's
     Jacobian (not the COM's); a nonzero offset d moves the point by R_com d (not R_link d)."""
     rows = [DHRow("revolute", 0.5, 0.2, 0.0, 0.0), DHRow("revolute", 0.4, 0.3, 0.1, 0.0)]
-    specs = [LinkSpec(f"l{i}", _inertial(1.0, (0.1, -0.2 * i, 0.05), (0.05, 0.07, 0.1), (0.4, -0.3, 0.9)))
+    specs = [LinkSpec(f"l{i}", valid_inertial(1.0, (0.1, -0.2 * i, 0.05), (0.05, 0.07, 0.1), (0.4, -0.3, 0.9)))
              for i in (1, 2)]
     robot = robot_from_dh("turned_inertials", rows, specs, convention="mdh")
     body, cid = _raw_load(robot_to_urdf(robot, friction=False))  # links in chain order, COM frames turned
@@ -523,7 +492,7 @@ def test_fact_jacobian_local_position_axes() -> None:
 def test_fact_gravity_defaults_to_zero_and_damping_is_ignored() -> None:
     """A new client has no gravity (g = 0 until setGravity); URDF <dynamics damping> is parsed
     (getJointInfo) but calculateInverseDynamics leaves it out."""
-    robot = robot_named("custom_dh_rotor_masses")
+    robot = robot_by_name("custom_dh_rotor_masses")
     body, cid = _raw_load(robot_to_urdf(robot, friction=True))
     q, qd, qdd, *_ = next(states(robot))
     zeros = [0.0] * robot.n
@@ -562,7 +531,7 @@ def test_the_adapter_avoids_the_pivot_shift() -> None:
 
 def test_evaluation_failures_are_one_line_errors(monkeypatch: pytest.MonkeyPatch) -> None:
     """pybullet's failed call (SystemError chained to pybullet.error) becomes a PybulletError."""
-    P = PybulletEngine(robot_named("planar_2r"))
+    P = PybulletEngine(robot_by_name("planar_2r"))
 
     def failing(*args: object, **kwargs: object) -> None:
         try:

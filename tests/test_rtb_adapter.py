@@ -24,16 +24,16 @@ import pytest
 pytest.importorskip("roboticstoolbox")
 
 import roboticstoolbox as rtb
+from adapter_cases import custom_arm, robot_named, valid_inertial
 from roboticstoolbox import ET
 
 from adapters.protocol import Engine
 from adapters.refmodel_ import RefmodelEngine
 from adapters.registry import UnsupportedRotorModel, make_engine
 from adapters.rtb_ import RtbBuildError, RtbEngine
-from cases.catalog import case_names, resolve_robot
+from cases.catalog import case_names
 from refmodel.errors import RobocheckError, ShapeError
-from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
-from refmodel.rotations import rpy_matrix
+from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, robot_from_dh
 from refmodel.sampling import sample_states
 
 N_SAMPLES = 20
@@ -42,44 +42,14 @@ ABS = 1e-12
 PLUGIN = "adapters.rtb_:RtbEngine"
 
 
-def _inertial(m: float, com: tuple[float, float, float], moments: tuple[float, float, float],
-              rpy: tuple[float, float, float]) -> Inertial:
-    """Valid inertial data: principal moments (triangle inequality holds) rotated by rpy."""
-    R = rpy_matrix(np.array(rpy))
-    return Inertial(m, np.array(com), R @ np.diag(moments) @ R.T)
-
-
-def _custom(convention: Literal["dh", "mdh"]) -> Robot:
-    """A 5-DOF arm with two prismatic joints, base and tool transforms, oblique gravity,
-    rotors with mass on every joint (joint 1 included), negative gear ratios, viscous and
-    Coulomb friction."""
-    rows = [
-        DHRow("revolute", 0.1, np.pi / 2, 0.4, 0.2),
-        DHRow("prismatic", 0.05, -np.pi / 2, 0.3, 0.4),
-        DHRow("revolute", 0.35, 0.3, 0.0, -0.3),
-        DHRow("prismatic", 0.0, np.pi / 2, 0.2, 0.1),
-        DHRow("revolute", 0.1, -0.7, 0.15, 0.5),
-    ]
-    specs = [
-        LinkSpec(f"link{i + 1}",
-                 _inertial(2.0 - 0.3 * i, (0.05 * i - 0.1, 0.03, -0.02 * i), (0.02, 0.03, 0.04), (0.1 * i, -0.2, 0.3)),
-                 viscous_friction=0.1 * (i + 1), coulomb_friction=0.05 * (i + 1),
-                 rotor=Rotor(inertia=1e-4 * (i + 1), gear_ratio=(-1) ** i * (30.0 + 10 * i), mass=0.3 + 0.1 * i))
-        for i in range(len(rows))
-    ]
-    return robot_from_dh(
-        f"custom_{convention}", rows, specs, convention=convention, gravity=(0.5, -1.0, -9.81),
-        base=((0.1, -0.2, 0.3), (0.2, -0.1, 0.4)), tool=((0.02, 0.01, 0.12), (0.3, 0.2, -0.1)),
-    )
-
-
-CUSTOM = {"custom_dh": lambda: _custom("dh"), "custom_mdh": lambda: _custom("mdh")}
+CUSTOM = {"custom_dh": lambda: custom_arm("dh"), "custom_mdh": lambda: custom_arm("mdh")}
 ROBOTS = case_names() + list(CUSTOM)
 
 
 @cache
-def robot_named(name: str) -> Robot:
-    return CUSTOM[name]() if name in CUSTOM else resolve_robot(name)
+def robot_by_name(name: str) -> Robot:
+    """A robot of this file (CUSTOM) or a bundled one, built once."""
+    return robot_named(name, CUSTOM)
 
 
 def states(robot: Robot, n: int = N_SAMPLES, seed: int = 0):
@@ -122,12 +92,12 @@ def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_matches_refmodel_armature(name: str) -> None:
-    compare(robot_named(name))
+    compare(robot_by_name(name))
 
 
 def test_model_forms_and_derived_quantities() -> None:
     """DH/MDH robots become DHRobots, URDF robots ERobots (C and statics then derived)."""
-    dh, urdf = RtbEngine(robot_named("custom_mdh")), RtbEngine(robot_named("ur5"))
+    dh, urdf = RtbEngine(robot_by_name("custom_mdh")), RtbEngine(robot_by_name("ur5"))
     assert dh.is_dh and isinstance(dh.model, rtb.DHRobot) and dh.model.mdh
     assert not urdf.is_dh and not isinstance(urdf.model, rtb.DHRobot)
     assert dh.derived == {"kinetic_energy", "potential_energy"}
@@ -136,7 +106,7 @@ def test_model_forms_and_derived_quantities() -> None:
 
 
 def test_full_rotor_model_is_refused() -> None:
-    robot = robot_named("planar_2r_rotors")
+    robot = robot_by_name("planar_2r_rotors")
     with pytest.raises(UnsupportedRotorModel, match="full rotor coupling") as info:
         RtbEngine(robot, rotor_model="full")
     assert isinstance(info.value, RobocheckError)
@@ -145,7 +115,7 @@ def test_full_rotor_model_is_refused() -> None:
 
 
 def test_plugin_builds_the_engine() -> None:
-    engine = make_engine(PLUGIN, robot_named("planar_2r"), rotor_model="armature")
+    engine = make_engine(PLUGIN, robot_by_name("planar_2r"), rotor_model="armature")
     assert isinstance(engine, RtbEngine) and isinstance(engine, Engine)
 
 
@@ -157,7 +127,7 @@ def test_planar_2r_rotors_closed_form() -> None:
     armature, the rotor mass mm2 sits on link 1 at joint 2.
     """
     a1, l1, l2, m1, m2, I1, I2, k1, k2, Im1, Im2, mm2 = 1, 0.5, 0.5, 50, 50, 10, 10, 100, 100, 0.01, 0.01, 5
-    E = RtbEngine(robot_named("planar_2r_rotors"))
+    E = RtbEngine(robot_by_name("planar_2r_rotors"))
     assert [lk.G for lk in E.model.links] == [k1, k2] and [lk.Jm for lk in E.model.links] == [Im1, Im2]
     for q2 in np.linspace(-3, 3, 7):
         c2 = np.cos(q2)
@@ -179,7 +149,7 @@ def test_friction_is_viscous_plus_coulomb(name: str) -> None:
     F_v qd + F_s sgn(qd) (negative gear ratios included, sgn(0) = 0); accel inverts rne."""
     if name not in ROBOTS:
         pytest.skip(f"{name} not bundled here")
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     Fv, Fs = robot.F_v, robot.F_s
     assert Fv.any() and Fs.any()
     E, E0 = RtbEngine(robot), RtbEngine(_frictionless(robot))
@@ -199,7 +169,7 @@ def test_wrench_sign_by_a_payload(name: str) -> None:
     """gamma_e is exerted BY the end-effector: holding a point mass m at p_e, it pushes with
     [-m g0; 0], so g(with payload) = g + static_torque(q, [-m g0, 0]). The payload is RTB's own
     (``payload(m, p)`` on the last link, p = p_e in that link's frame)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     E = RtbEngine(robot)
     loaded = RtbEngine(robot)
     p_e = robot.tool[:3, 3] if loaded.is_dh else robot.ee[:3, 3]
@@ -213,7 +183,7 @@ def test_wrench_sign_by_a_payload(name: str) -> None:
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh", "ur5"])
 def test_derivative_identities_within_rtb(name: str) -> None:
     """Mdot = C + C^T, C qd + g = bias, g = (dU/dq)^T (central differences), T = 1/2 qd^T B qd."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     E = RtbEngine(robot)
     h = 1e-6
     for q, qd, *_ in states(robot, 4, seed=3):
@@ -262,7 +232,7 @@ def test_kinematics_only_robot_says_why() -> None:
 
 def test_build_error_is_one_line() -> None:
     """A joint placement that is not a rigid transform: spatialmath's SE3 refuses it."""
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     bad = np.array(robot.joints[2].placement, dtype=float)
     bad[:3, :3] *= 1.1
     broken = dataclasses.replace(robot, joints=robot.joints[:2] + (dataclasses.replace(robot.joints[2], placement=bad),)
@@ -274,7 +244,7 @@ def test_build_error_is_one_line() -> None:
 
 
 def test_shape_errors_name_the_argument() -> None:
-    E = RtbEngine(robot_named("planar_2r"))
+    E = RtbEngine(robot_by_name("planar_2r"))
     with pytest.raises(ShapeError, match="q: expected shape"):
         E.fk(np.zeros(3))
     with pytest.raises(ShapeError, match="one configuration"):
@@ -293,7 +263,7 @@ def test_shape_errors_name_the_argument() -> None:
                           "links' parents pointing into the original robot; Robot.rne on the copy raises "
                           "'... is not in list'. The adapter derives C from rne instead.")
 def test_raw_erobot_coriolis() -> None:
-    robot = robot_named("ur5")
+    robot = robot_by_name("ur5")
     E = RtbEngine(robot)
     q, qd, *_ = next(states(robot, 1, seed=6))
     np.testing.assert_allclose(E.model.coriolis(q, qd), E.coriolis_matrix(q, qd), rtol=0, atol=1e-12)
@@ -330,7 +300,7 @@ def _prismatic_first(kinds: str, convention: Literal["dh", "mdh"] = "mdh") -> Ro
     """Joint 1 prismatic (the case RTB's C RNE gets wrong), oblique geometry and gravity."""
     rows = [DHRow("prismatic" if k == "P" else "revolute", 0.1 * i, 0.4 - 0.3 * i, 0.2, 0.1 * i)
             for i, k in enumerate(kinds)]
-    specs = [LinkSpec(f"l{i + 1}", _inertial(1.0 + 0.2 * i, (0.05, -0.02 * i, 0.1), (0.02, 0.03, 0.04),
+    specs = [LinkSpec(f"l{i + 1}", valid_inertial(1.0 + 0.2 * i, (0.05, -0.02 * i, 0.1), (0.02, 0.03, 0.04),
                                              (0.3, 0.1 * i, 0.0))) for i in range(len(kinds))]
     return robot_from_dh(f"{convention}_{kinds}", rows, specs, convention=convention, gravity=(0.3, -0.5, -9.81),
                          base=((0.1, 0.0, 0.2), (0.1, 0.2, 0.3)))
@@ -383,7 +353,7 @@ def test_raw_accel_one_joint() -> None:
 @pytest.mark.parametrize("name", ["puma560", "stanford_arm", "custom_dh", "custom_mdh", "ur5", "panda"])
 def test_body_state_matches_refmodel(name: str) -> None:
     """RTB's link poses, augmented masses, world COMs and tensors = the reference's (1e-12 relative)."""
-    robot = robot_named(name)
+    robot = robot_by_name(name)
     E, R = RtbEngine(robot), RefmodelEngine(robot, rotor_model="armature")
     for q, *_ in states(robot, 3, seed=5):
         a, b = E.body_state(q), R.body_state(q)
@@ -398,7 +368,7 @@ def test_body_state_matches_refmodel(name: str) -> None:
 def test_dh_robot_edited_after_loading_is_built_from_its_chain(edit: str) -> None:
     """A DH robot whose joints no longer match its table (joint 2 made revolute, or its placement
     turned) is built as an ERobot from the chain, not silently from the stale DH table."""
-    robot = robot_named("custom_dh")
+    robot = robot_by_name("custom_dh")
     joints = list(robot.joints)
     if edit == "kind":
         joints[1] = dataclasses.replace(joints[1], kind="revolute")
