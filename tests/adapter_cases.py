@@ -52,6 +52,23 @@ def custom_arm(convention: Literal["dh", "mdh"], rotor_inertia: float = 1e-4) ->
     )
 
 
+#: Every protocol method as a call on one state (q, qd, qdd, tau, wrench): the quantities an
+#: adapter test compares with the reference.
+QUANTITIES = {
+    "fk": lambda e, q, qd, qdd, tau, w: e.fk(q),
+    "jacobian": lambda e, q, qd, qdd, tau, w: e.jacobian(q),
+    "mass_matrix": lambda e, q, qd, qdd, tau, w: e.mass_matrix(q),
+    "bias": lambda e, q, qd, qdd, tau, w: e.bias(q, qd),
+    "gravity": lambda e, q, qd, qdd, tau, w: e.gravity(q),
+    "coriolis_matrix": lambda e, q, qd, qdd, tau, w: e.coriolis_matrix(q, qd),
+    "inverse_dynamics": lambda e, q, qd, qdd, tau, w: e.inverse_dynamics(q, qd, qdd),
+    "forward_dynamics": lambda e, q, qd, qdd, tau, w: e.forward_dynamics(q, qd, tau),
+    "static_torque": lambda e, q, qd, qdd, tau, w: e.static_torque(q, w),
+    "kinetic_energy": lambda e, q, qd, qdd, tau, w: e.kinetic_energy(q, qd),
+    "potential_energy": lambda e, q, qd, qdd, tau, w: e.potential_energy(q),
+}
+
+
 def robot_named(name: str, custom: dict[str, Callable[[], Robot]]) -> Robot:
     """A test's own robot by name (``custom``), else a bundled one."""
     return custom[name]() if name in custom else resolve_robot(name)

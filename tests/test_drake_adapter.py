@@ -37,7 +37,7 @@ else:
     from pydrake.multibody.plant import MultibodyPlant
     from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces, RotationalInertia, SpatialInertia
 
-from adapter_cases import custom_arm, robot_named
+from adapter_cases import QUANTITIES, custom_arm, robot_named
 
 from adapters.drake_ import DrakeBuildError, DrakeEngine
 from adapters.protocol import Engine
@@ -69,21 +69,6 @@ def states(robot: Robot, seed: int = 0, n_samples: int = N_SAMPLES):
     """(q, qd, qdd, tau, wrench) of refmodel.sampling.sample_states (q within limits)."""
     s = sample_states(robot, n_samples, seed)
     yield from zip(s.q, s.qd, s.qdd, s.tau, s.wrench)
-
-
-QUANTITIES = {
-    "fk": lambda e, q, qd, qdd, tau, w: e.fk(q),
-    "jacobian": lambda e, q, qd, qdd, tau, w: e.jacobian(q),
-    "mass_matrix": lambda e, q, qd, qdd, tau, w: e.mass_matrix(q),
-    "bias": lambda e, q, qd, qdd, tau, w: e.bias(q, qd),
-    "gravity": lambda e, q, qd, qdd, tau, w: e.gravity(q),
-    "coriolis_matrix": lambda e, q, qd, qdd, tau, w: e.coriolis_matrix(q, qd),
-    "inverse_dynamics": lambda e, q, qd, qdd, tau, w: e.inverse_dynamics(q, qd, qdd),
-    "forward_dynamics": lambda e, q, qd, qdd, tau, w: e.forward_dynamics(q, qd, tau),
-    "static_torque": lambda e, q, qd, qdd, tau, w: e.static_torque(q, w),
-    "kinetic_energy": lambda e, q, qd, qdd, tau, w: e.kinetic_energy(q, qd),
-    "potential_energy": lambda e, q, qd, qdd, tau, w: e.potential_energy(q),
-}
 
 
 def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:

@@ -20,7 +20,7 @@ from functools import cache
 
 import numpy as np
 import pytest
-from adapter_cases import custom_arm, robot_named
+from adapter_cases import QUANTITIES, custom_arm, robot_named
 
 from adapters.mujoco_ import MujocoBuildError, MujocoEngine
 from adapters.protocol import Engine
@@ -55,21 +55,6 @@ def states(robot: Robot, seed: int = 0):
     for q in sample_configurations(robot, N_SAMPLES, rng):
         n = robot.n
         yield q, rng.normal(size=n), rng.normal(size=n), rng.normal(size=n), rng.normal(size=6)
-
-
-QUANTITIES = {
-    "fk": lambda e, q, qd, qdd, tau, w: e.fk(q),
-    "jacobian": lambda e, q, qd, qdd, tau, w: e.jacobian(q),
-    "mass_matrix": lambda e, q, qd, qdd, tau, w: e.mass_matrix(q),
-    "bias": lambda e, q, qd, qdd, tau, w: e.bias(q, qd),
-    "gravity": lambda e, q, qd, qdd, tau, w: e.gravity(q),
-    "coriolis_matrix": lambda e, q, qd, qdd, tau, w: e.coriolis_matrix(q, qd),
-    "inverse_dynamics": lambda e, q, qd, qdd, tau, w: e.inverse_dynamics(q, qd, qdd),
-    "forward_dynamics": lambda e, q, qd, qdd, tau, w: e.forward_dynamics(q, qd, tau),
-    "static_torque": lambda e, q, qd, qdd, tau, w: e.static_torque(q, w),
-    "kinetic_energy": lambda e, q, qd, qdd, tau, w: e.kinetic_energy(q, qd),
-    "potential_energy": lambda e, q, qd, qdd, tau, w: e.potential_energy(q),
-}
 
 
 def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:

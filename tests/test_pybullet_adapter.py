@@ -28,7 +28,7 @@ import pytest
 
 p = pytest.importorskip("pybullet")
 
-from adapter_cases import custom_arm, robot_named, valid_inertial  # noqa: E402
+from adapter_cases import QUANTITIES, custom_arm, robot_named, valid_inertial  # noqa: E402
 
 from adapters import pybullet_  # noqa: E402
 from adapters.protocol import Engine  # noqa: E402
@@ -68,21 +68,6 @@ def states(robot: Robot, seed: int = 0, n_samples: int = N_SAMPLES):
     """(q, qd, qdd, tau, wrench) per sample: refmodel.sampling.sample_states (seeded)."""
     s = sample_states(robot, n_samples, seed)
     yield from zip(s.q, s.qd, s.qdd, s.tau, s.wrench)
-
-
-QUANTITIES = {
-    "fk": lambda e, q, qd, qdd, tau, w: e.fk(q),
-    "jacobian": lambda e, q, qd, qdd, tau, w: e.jacobian(q),
-    "mass_matrix": lambda e, q, qd, qdd, tau, w: e.mass_matrix(q),
-    "bias": lambda e, q, qd, qdd, tau, w: e.bias(q, qd),
-    "gravity": lambda e, q, qd, qdd, tau, w: e.gravity(q),
-    "coriolis_matrix": lambda e, q, qd, qdd, tau, w: e.coriolis_matrix(q, qd),
-    "inverse_dynamics": lambda e, q, qd, qdd, tau, w: e.inverse_dynamics(q, qd, qdd),
-    "forward_dynamics": lambda e, q, qd, qdd, tau, w: e.forward_dynamics(q, qd, tau),
-    "static_torque": lambda e, q, qd, qdd, tau, w: e.static_torque(q, w),
-    "kinetic_energy": lambda e, q, qd, qdd, tau, w: e.kinetic_energy(q, qd),
-    "potential_energy": lambda e, q, qd, qdd, tau, w: e.potential_energy(q),
-}
 
 
 def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:

@@ -24,7 +24,7 @@ import pytest
 pytest.importorskip("roboticstoolbox")
 
 import roboticstoolbox as rtb
-from adapter_cases import custom_arm, robot_named, valid_inertial
+from adapter_cases import QUANTITIES, custom_arm, robot_named, valid_inertial
 from roboticstoolbox import ET
 
 from adapters.protocol import Engine
@@ -56,21 +56,6 @@ def states(robot: Robot, n: int = N_SAMPLES, seed: int = 0):
     """(q, qd, qdd, tau, wrench) from refmodel.sampling.sample_states (seeded)."""
     S = sample_states(robot, n, seed)
     yield from zip(S.q, S.qd, S.qdd, S.tau, S.wrench)
-
-
-QUANTITIES = {
-    "fk": lambda e, q, qd, qdd, tau, w: e.fk(q),
-    "jacobian": lambda e, q, qd, qdd, tau, w: e.jacobian(q),
-    "mass_matrix": lambda e, q, qd, qdd, tau, w: e.mass_matrix(q),
-    "bias": lambda e, q, qd, qdd, tau, w: e.bias(q, qd),
-    "gravity": lambda e, q, qd, qdd, tau, w: e.gravity(q),
-    "coriolis_matrix": lambda e, q, qd, qdd, tau, w: e.coriolis_matrix(q, qd),
-    "inverse_dynamics": lambda e, q, qd, qdd, tau, w: e.inverse_dynamics(q, qd, qdd),
-    "forward_dynamics": lambda e, q, qd, qdd, tau, w: e.forward_dynamics(q, qd, tau),
-    "static_torque": lambda e, q, qd, qdd, tau, w: e.static_torque(q, w),
-    "kinetic_energy": lambda e, q, qd, qdd, tau, w: e.kinetic_energy(q, qd),
-    "potential_energy": lambda e, q, qd, qdd, tau, w: e.potential_energy(q),
-}
 
 
 def compare(robot: Robot, n_samples: int = N_SAMPLES) -> dict[str, float]:
