@@ -3,7 +3,7 @@ real URDF robots shipped by the ``example-robot-data`` package (found in site-pa
 never downloaded).
 
 A robot argument anywhere in robocheck is a bundled name (``robocheck cases`` lists them)
-or a path to a TOML or URDF file.
+or a path to a TOML, URDF or MJCF file.
 """
 
 from __future__ import annotations
@@ -84,13 +84,20 @@ def case_names(readable_by: tuple[str, ...] | None = None) -> list[str]:
     return [c.name for c in bundled_cases() if readable_by is None or c.format in ("toml", *readable_by)]
 
 
-def resolve_robot(spec: str, *, allow_massless: bool = False) -> Robot:
-    """A bundled robot by name, or a robot file by path (``.toml`` / ``.urdf``)."""
+def resolve_robot(spec: str, *, allow_massless: bool = False, ee_link: str | None = None) -> Robot:
+    """A bundled robot by name, or a robot file by path (``.toml``, ``.urdf``, ``.xml``/``.mjcf``).
+
+    ``ee_link`` (``--ee-link NAME``) names the end-effector link (URDF) or body (MJCF) instead
+    of the bundled robot's or the file's default; a name the file lacks, or any name for a
+    TOML robot, is a :class:`RobotFileError`."""
     for case in bundled_cases():
         if case.name == spec:
-            return load_robot(case.path, allow_massless=allow_massless, ee_link=case.ee_link)
+            if ee_link is not None and case.format == "toml":
+                raise RobotFileError(spec, "ee_link", "only URDF and MJCF robots name an end-effector link")
+            return load_robot(case.path, allow_massless=allow_massless,
+                              ee_link=case.ee_link if ee_link is None else ee_link)
     path = Path(spec)
     if path.suffix.lower() in ROBOT_SUFFIXES:
-        return load_robot(path, allow_massless=allow_massless)
+        return load_robot(path, allow_massless=allow_massless, ee_link=ee_link)
     raise RobotFileError(spec, "robot", f"not a bundled robot ({', '.join(case_names())}) "
                          "nor a robot file path (.toml, .urdf, .xml/.mjcf)")

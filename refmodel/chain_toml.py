@@ -23,7 +23,8 @@ any file exports to TOML and reads back bit for bit::
     inertia = { xx = 0.0102, yy = 0.0102, zz = 0.0067, xy = 0.0, xz = 0.0, yz = 0.0 }
     limits = [-6.28, 6.28]                   # optional; viscous_friction, coulomb_friction, rotor as in DH files
 
-A transform's rotation must be orthonormal with determinant +1 (to 1e-9); every error is a
+A transform's rotation must be orthonormal with determinant +1 (to 1e-9), its translation a
+length in the physical range (:mod:`refmodel.validation`); every error is a
 :class:`refmodel.errors.RobotFileError` naming the file and the field.
 """
 
@@ -36,6 +37,7 @@ import numpy as np
 from refmodel.errors import RobotFileError
 from refmodel.robot import Joint, Link, Robot
 from refmodel.toml_fields import FieldReader
+from refmodel.validation import check_magnitude
 
 CHAIN_TOP_KEYS = {"name", "source", "convention", "gravity", "kinematics_only", "ee", "ee_link", "links"}
 CHAIN_LINK_KEYS = {"name", "joint_name", "joint", "placement", "frame", "mass", "com", "inertia",
@@ -62,8 +64,11 @@ def read_transform(r: FieldReader[RobotFileError], raw: Any, field: str) -> np.n
             values.append(float(x))
     T = np.eye(4)
     T[:3] = np.array(values).reshape(3, 4)
+    for i in range(3):
+        check_magnitude(r.file, f"{field}[{i}][3]", T[i, 3], "length")
     R = T[:3, :3]
-    if np.abs(R.T @ R - np.eye(3)).max() > ORTHONORMAL_TOL or abs(np.linalg.det(R) - 1.0) > ORTHONORMAL_TOL:
+    if np.abs(R).max() > 1 + ORTHONORMAL_TOL or np.abs(R.T @ R - np.eye(3)).max() > ORTHONORMAL_TOL \
+            or abs(np.linalg.det(R) - 1.0) > ORTHONORMAL_TOL:
         raise r.fail(field, "the rotation (first three columns) is not orthonormal with determinant +1")
     return T
 
@@ -96,8 +101,10 @@ def parse_chain(r: FieldReader[RobotFileError], data: dict[str, Any],
         bodies.append(Link(r.string(t, "name", f, f"link{i + 1}"), read_transform(r, t["frame"], f"{f}.frame"),
                            inertial, has_inertial))
     ee = read_transform(r, data["ee"], "ee") if "ee" in data else np.eye(4)
+    gravity = r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81))
+    check_magnitude(r.file, "gravity", gravity, "gravity")
     return Robot(name=r.string(data, "name", ""), joints=tuple(joints), links=tuple(bodies),
-                 gravity=np.array(r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81))), ee=ee,
+                 gravity=np.array(gravity), ee=ee,
                  source=r.string(data, "source", "", ""), convention="urdf", kinematics_only=ko,
                  ee_link=r.string(data, "ee_link", "", "") or None)
 

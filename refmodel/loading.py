@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from refmodel.errors import RobotFileError
+from refmodel.file_reading import check_robot_path
 from refmodel.robot import Robot
 
 
@@ -13,15 +14,15 @@ def load_robot(path: str | Path, *, allow_massless: bool = False, ee_link: str |
 
     URDF links without inertial data are accepted with zero mass and reported in
     ``Robot.notes`` (design.md); TOML files need ``kinematics_only = true`` or
-    ``allow_massless`` for that.
+    ``allow_massless`` for that. A path that is not a regular file (missing, a directory)
+    or is too large is refused first (:func:`refmodel.file_reading.check_robot_path`).
     """
     path = Path(path)
     suffix = path.suffix.lower()
-    if not path.is_file():
-        raise RobotFileError(str(path), "file", "no such file")
+    check_robot_path(str(path), path)
     if suffix == ".toml":
         if ee_link is not None:
-            raise RobotFileError(str(path), "ee_link", "only URDF files name an end-effector link")
+            raise RobotFileError(str(path), "ee_link", "only URDF and MJCF robots name an end-effector link")
         from refmodel.robot_toml import load_robot_toml
 
         return load_robot_toml(path, allow_massless=allow_massless)

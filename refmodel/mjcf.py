@@ -49,11 +49,16 @@ range but ``limited="auto"`` is refused, as MuJoCo does. ``<option gravity>`` (d
 Joint attributes come from ``<default>`` classes too (``class``, ``childclass``, nested
 defaults, the top-level class "main").
 
-The chain (serial chains only): ``ee_body`` given, the path world -> ``ee_body``;
-otherwise descend from the world into the one child subtree holding a joint, then past
-the last joint through single jointless children, to a leaf or to a body with several
-jointless children (noted; pass ``ee_body``). ``Robot.ee_link`` is that body's name,
-joints keep their MJCF names.
+The chain (serial chains only): ``ee_body`` given (``--ee-link NAME`` on the command
+line), the path world -> ``ee_body``; otherwise descend from the world into the one child
+subtree holding a joint, then past the last joint through single jointless children, to a
+leaf or to a body with several jointless children (noted). ``Robot.ee_link`` is that
+body's name, joints keep their MJCF names.
+
+Every number must be in its physical range (:mod:`refmodel.validation`; angles in the
+file's unit, joint ranges included: an unlimited joint is ``limited="false"``). Bodies
+nest as deep as the chain is long, so the reader walks the tree without recursion and in
+linear time (a 10,000-joint chain: reports/bench/loading.py).
 
 Out of scope, each refused as :class:`refmodel.errors.RobotFileError` ``FILE: FIELD:
 problem``: ``<include>``; free and ball joints, several joints in one body, joints off the
@@ -72,6 +77,7 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -79,12 +85,22 @@ import numpy as np
 
 from refmodel.axis_angle import axis_angle_to_matrix
 from refmodel.errors import PhysicallyInvalidRobot, RobotFileError
+from refmodel.file_reading import brief
 from refmodel.inertia import combine
 from refmodel.robot import Inertial, Joint, Link, Robot, Rotor
 from refmodel.rotations import Rx, Ry, Rz
 from refmodel.transforms import homogeneous, joint_motion, rot4, trans
-from refmodel.urdf import axis_rotation
-from refmodel.validation import check_inertial
+from refmodel.urdf import axis_rotation, unit_vector
+from refmodel.validation import (
+    INERTIA_MAX,
+    check_friction,
+    check_inertia_components,
+    check_inertial,
+    check_limit_value,
+    check_magnitude,
+    check_mass,
+    check_nonnegative,
+)
 from refmodel.xml_files import local_name, read_root
 
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
@@ -135,10 +151,7 @@ class _MBody:
     geoms: int
     parent: _MBody | None
     children: list[_MBody] = field(default_factory=list)
-
-    def has_joint_below(self) -> bool:
-        """True when this body or a descendant has a joint."""
-        return self.joint is not None or any(c.has_joint_below() for c in self.children)
+    joint_below: bool = False  # this body or a descendant has a joint (set by :func:`_mark_joints_below`)
 
 
 class _Reader:
@@ -164,17 +177,26 @@ class _Reader:
             value = float(t)
             if np.isfinite(value):
                 return value
-        raise self.error(field, f"could not parse '{t}' as a finite number")
+        raise self.error(field, f"could not parse '{brief(t)}' as a finite number")
 
     def numbers(self, text: str, field: str, n: int) -> np.ndarray:
         parts = text.split()
         if len(parts) != n:
-            raise self.error(field, f"expected {n} numbers, got '{text.strip()}'")
+            raise self.error(field, f"expected {n} numbers, got '{brief(text.strip())}'")
         return np.array([self.number(p, field) for p in parts])
 
     def angle(self, x: float) -> float:
         """An angle of the file in rad (``compiler angle``)."""
         return x * (np.pi / 180.0) if self.compiler.degree else x
+
+    def angle_unit(self) -> tuple[str, float]:
+        """The unit of the file's angles and its size in rad^-1 (for range messages)."""
+        return ("deg", 180.0 / np.pi) if self.compiler.degree else ("rad", 1.0)
+
+    def check_angles(self, field: str, values: object) -> None:
+        """Angles of the file (its unit) within the physical range of an angle."""
+        unit, scale = self.angle_unit()
+        check_magnitude(self.file, field, values, "angle", unit=unit, scale=scale)
 
     # -- file-level settings -------------------------------------------------------
 
@@ -226,13 +248,16 @@ class _Reader:
             self.notes.append(f"<flag {flag}=\"disable\">: {_FLAGS[flag]} set to 0")
         if "gravity" in self.flags:
             g = np.zeros(3)
+        check_magnitude(self.file, "option.gravity", g, "gravity")
         return g
 
     def _defaults(self) -> dict[str, tuple[str | None, dict[str, str]]]:
         """Default classes: name -> (parent class, the attributes of its ``<joint>``)."""
         out: dict[str, tuple[str | None, dict[str, str]]] = {}
-
-        def visit(el: ET.Element, parent: str | None) -> None:
+        # preorder without recursion (nested defaults may be deep): (element, parent class)
+        stack: list[tuple[ET.Element, str | None]] = [(el, None) for el in reversed(self._sections("default"))]
+        while stack:
+            el, parent = stack.pop()
             name = el.get("class", "main" if parent is None else None)
             if name is None:
                 raise self.error("default", "nested <default> without a class attribute")
@@ -244,12 +269,7 @@ class _Reader:
                 if tag == "joint":
                     joint.update(c.attrib)
             out[name] = (parent, joint)
-            for c in el:
-                if local_name(c.tag) == "default":
-                    visit(c, name)
-
-        for el in self._sections("default"):
-            visit(el, None)
+            stack.extend((c, name) for c in reversed(el) if local_name(c.tag) == "default")
         return out
 
     def joint_attr(self, el: ET.Element, cls: str, key: str) -> str | None:
@@ -300,10 +320,10 @@ class _Reader:
         text = el.attrib[key]
         if key == "quat":
             Q = self.numbers(text, f, 4)
-            n = float(np.linalg.norm(Q))
+            Q, n = unit_vector(Q)
             if not n > 1e-14:
                 raise self.error(f, "zero quaternion")
-            h, x, y, z = Q / n
+            h, x, y, z = Q
             return np.array([
                 [1 - 2 * (y * y + z * z), 2 * (x * y - h * z), 2 * (x * z + h * y)],
                 [2 * (x * y + h * z), 1 - 2 * (x * x + z * z), 2 * (y * z - h * x)],
@@ -311,23 +331,22 @@ class _Reader:
             ])
         if key == "axisangle":
             v = self.numbers(text, f, 4)
-            n = float(np.linalg.norm(v[:3]))
+            a, n = unit_vector(v[:3])
             if not n > 1e-14:
                 raise self.error(f, "zero rotation axis")
-            return np.asarray(axis_angle_to_matrix(self.angle(float(v[3])), v[:3] / n))
+            self.check_angles(f, v[3])
+            return np.asarray(axis_angle_to_matrix(self.angle(float(v[3])), a))
         if key == "zaxis":
-            v = self.numbers(text, f, 3)
-            n = float(np.linalg.norm(v))
+            a, n = unit_vector(self.numbers(text, f, 3))
             if not n > 1e-14:
                 raise self.error(f, "zero z axis")
-            return axis_rotation(v / n)
+            return axis_rotation(a)
         if key == "xyaxes":
             v = self.numbers(text, f, 6)
-            x, y = v[:3], v[3:]
-            nx = float(np.linalg.norm(x))
+            x, nx = unit_vector(v[:3])
             if not nx > 1e-14:
                 raise self.error(f, "zero x axis")
-            x = x / nx
+            y, _ = unit_vector(v[3:])
             y = y - (y @ x) * x
             ny = float(np.linalg.norm(y))
             if not ny > 1e-14:
@@ -335,6 +354,7 @@ class _Reader:
             y = y / ny
             return np.stack([x, y, np.cross(x, y)], axis=1)
         angles = self.numbers(text, f, 3)
+        self.check_angles(f, angles)
         R = np.eye(3)
         for axis, a in zip(self.compiler.eulerseq, angles):
             Ra = {"x": Rx, "y": Ry, "z": Rz}[axis.lower()](self.angle(float(a)))
@@ -344,6 +364,7 @@ class _Reader:
     def pose(self, el: ET.Element, field: str) -> np.ndarray:
         """``pos`` and orientation of a body or frame as a (4, 4) transform."""
         p = self.numbers(el.get("pos", "0 0 0"), f"{field}.pos", 3)
+        check_magnitude(self.file, f"{field}.pos", p, "length")
         return homogeneous(self.rotation(el, field), p)
 
     # -- elements ------------------------------------------------------------------
@@ -355,16 +376,20 @@ class _Reader:
         if "mass" not in el.attrib:
             raise self.error(f"{f}.mass", "missing attribute 'mass' on <inertial>")
         com = self.numbers(el.attrib["pos"], f"{f}.pos", 3)
+        check_magnitude(self.file, f"{f}.pos", com, "length")
         mass = self.number(el.attrib["mass"], f"{f}.mass")
         if "fullinertia" in el.attrib:
             if "diaginertia" in el.attrib:
                 raise self.error(f"{f}.fullinertia", "both diaginertia and fullinertia given")
             if any(k in el.attrib for k in _ORIENTATIONS):
                 raise self.error(f"{f}.fullinertia", "an orientation cannot be given with fullinertia")
-            xx, yy, zz, xy, xz, yz = self.numbers(el.attrib["fullinertia"], f"{f}.fullinertia", 6)
+            full = self.numbers(el.attrib["fullinertia"], f"{f}.fullinertia", 6)
+            check_inertia_components(self.file, f"{f}.fullinertia", full)
+            xx, yy, zz, xy, xz, yz = full
             I = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
         elif "diaginertia" in el.attrib:
             d = self.numbers(el.attrib["diaginertia"], f"{f}.diaginertia", 3)
+            check_inertia_components(self.file, f"{f}.diaginertia", d)
             R = self.rotation(el, f)
             I = R @ np.diag(d) @ R.T
             I = 0.5 * (I + I.T)
@@ -372,6 +397,7 @@ class _Reader:
             raise self.error(f"{f}.diaginertia", "missing diaginertia or fullinertia on <inertial>")
         if mass < 0:
             raise PhysicallyInvalidRobot(self.file, f"{f}.mass", f"mass must be >= 0, got {mass}")
+        check_mass(self.file, f"{f}.mass", mass, "a body mass")
         return Inertial(mass, com, I)
 
     def joint(self, el: ET.Element, cls: str, field: str) -> _MJoint:
@@ -389,13 +415,18 @@ class _Reader:
             raise self.error(f"{f}.type", f"{jtype} joints are not supported (hinge and slide joints only)")
         kind = _JOINT_KINDS[jtype]
         pos = self.numbers(get("pos", "0 0 0"), f"{f}.pos", 3)
-        axis = self.numbers(get("axis", "0 0 1"), f"{f}.axis", 3)
-        norm = float(np.linalg.norm(axis))
+        check_magnitude(self.file, f"{f}.pos", pos, "length")
+        raw_axis = self.numbers(get("axis", "0 0 1"), f"{f}.axis", 3)
+        axis, norm = unit_vector(raw_axis)
         if not norm > 1e-14:
-            raise self.error(f"{f}.axis", f"zero axis {axis.tolist()}")
+            raise self.error(f"{f}.axis", f"zero axis {raw_axis.tolist()}")
+        unit, scale = self.angle_unit() if kind == "revolute" else ("m", 1.0)
 
         def value(key: str, angular: bool = False) -> float:
             x = self.number(get(key, "0"), f"{f}.{key}")
+            if angular:
+                check_magnitude(self.file, f"{f}.{key}", x, "length" if kind == "prismatic" else "angle",
+                                unit=unit, scale=scale)
             return self.angle(x) if angular and kind == "revolute" else x
 
         if value("stiffness") != 0 and "spring" not in self.flags:
@@ -411,6 +442,9 @@ class _Reader:
             raise self.error(f"{f}.limited", "a range without limited under autolimits=\"false\" (MuJoCo refuses "
                                              "it): set limited=\"true\" or \"false\"")
         lo, hi = self.numbers(get("range", "0 0"), f"{f}.range", 2)
+        if limited != "false":
+            for x in (lo, hi):
+                check_limit_value(self.file, f"{f}.range", kind, x, unit=unit, scale=scale)
         if kind == "revolute":
             lo, hi = self.angle(lo), self.angle(hi)
         limits = None
@@ -423,14 +457,20 @@ class _Reader:
             coeffs[key] = value(key)
             if coeffs[key] < 0:
                 raise self.error(f"{f}.{key}", f"must be >= 0, got {coeffs[key]}")
+        check_nonnegative(self.file, f"{f}.armature", coeffs["armature"], "an armature", "kg m^2", INERTIA_MAX)
+        check_friction(self.file, f"{f}.damping", coeffs["damping"])
+        check_friction(self.file, f"{f}.frictionloss", coeffs["frictionloss"], coulomb=True)
         if "damper" in self.flags:
             coeffs["damping"] = 0.0
         if self.flags & {"frictionloss", "constraint"}:
             coeffs["frictionloss"] = 0.0
-        return _MJoint(name, kind, pos, axis / norm, norm, value("ref", angular=True), limits,
+        return _MJoint(name, kind, pos, axis, norm, value("ref", angular=True), limits,
                        coeffs["armature"], coeffs["damping"], coeffs["frictionloss"])
 
-    def body(self, el: ET.Element, parent: _MBody, T_prefix: np.ndarray, cls: str) -> _MBody:
+    def body(self, el: ET.Element, parent: _MBody, T_prefix: np.ndarray,
+             cls: str) -> tuple[_MBody, list[tuple[ET.Element, str, np.ndarray]]]:
+        """The body of ``el`` (not yet among ``parent``'s children) and its child bodies to
+        read: (element, default class, pose prefix from its ``<frame>`` elements)."""
         self.n_bodies += 1
         name = el.get("name", "")
         label = name or f"#{self.n_bodies}"
@@ -459,56 +499,72 @@ class _Reader:
                                               "(inertiafromgeom), which is out of scope; give an <inertial> or "
                                               "set <compiler inertiafromgeom=\"false\"/> (massless)")
         body = _MBody(name, label, T_prefix @ self.pose(el, f), joint, inertial, geoms, parent)
-        for c, k, T in contents:
-            if local_name(c.tag) == "body":
-                body.children.append(self.body(c, body, T, k or cls))
-        return body
+        return body, [(c, k or cls, T) for c, k, T in contents if local_name(c.tag) == "body"]
 
-    def contents(self, el: ET.Element, field: str, T: np.ndarray | None = None,
-                 cls: str | None = None) -> list[tuple[ET.Element, str | None, np.ndarray]]:
-        """The children of a body (or the world), with ``<frame>`` elements flattened: each
-        child with the class its frame gives (None: the body's) and the frame's pose."""
-        T = np.eye(4) if T is None else T
+    def contents(self, el: ET.Element, field: str) -> list[tuple[ET.Element, str | None, np.ndarray]]:
+        """The children of a body (or the world), with ``<frame>`` elements flattened (in
+        document order, without recursion): each child with the class its frame gives (None:
+        the body's) and the frame's pose."""
         out: list[tuple[ET.Element, str | None, np.ndarray]] = []
-        for c in el:
+        # open frames: (their remaining children, field, pose, class); the body itself at the bottom
+        stack: list[tuple[Iterator[ET.Element], str, np.ndarray, str | None]] = [(iter(el), field, np.eye(4), None)]
+        while stack:
+            children, f, T, cls = stack[-1]
+            c = next(children, None)
+            if c is None:
+                stack.pop()
+                continue
             tag = local_name(c.tag)
             if tag == "frame":
-                f = f"{field}.frame[{c.get('name', '#')}]"
-                inner = self.contents(c, f, T @ self.pose(c, f), c.get("childclass", cls))
-                bad = [x for x, _, _ in inner if local_name(x.tag) in ("joint", "freejoint", "inertial")]
-                if bad:
-                    raise self.error(f"{f}.{local_name(bad[0].tag)}", "joints and inertials inside <frame> are not "
-                                                                  "supported")
-                out += inner
+                cf = f"{f}.frame[{c.get('name', '#')}]"
+                stack.append((iter(c), cf, T @ self.pose(c, cf), c.get("childclass", cls)))
+            elif len(stack) > 1 and tag in ("joint", "freejoint", "inertial"):
+                raise self.error(f"{f}.{tag}", "joints and inertials inside <frame> are not supported")
             else:
                 out.append((c, cls, T))
         return out
 
     def world(self) -> _MBody:
+        """The body tree, read in document order (preorder) without recursion."""
         world = _MBody("world", "world", np.eye(4), None, None, 0, None)
+        todo: list[tuple[ET.Element, _MBody, np.ndarray, str]] = []
         for wb in self._sections("worldbody"):
             for c, k, T in self.contents(wb, "worldbody"):
                 tag = local_name(c.tag)
                 if tag in ("joint", "freejoint", "inertial"):
                     raise self.error(f"worldbody.{tag}", f"<{tag}> directly in <worldbody>")
                 if tag == "body":
-                    world.children.append(self.body(c, world, T, k or "main"))
+                    todo.append((c, world, T, k or "main"))
+        stack = todo[::-1]
+        while stack:
+            el, parent, T, cls = stack.pop()
+            body, kids = self.body(el, parent, T, cls)
+            parent.children.append(body)
+            stack.extend((c, body, Tc, kc) for c, kc, Tc in reversed(kids))
         return world
 
 
 def _all_bodies(b: _MBody) -> list[_MBody]:
-    """``b`` and its descendants, preorder (document order)."""
-    out = [b]
-    for c in b.children:
-        out += _all_bodies(c)
+    """``b`` and its descendants, preorder (document order), without recursion."""
+    out, stack = [], [b]
+    while stack:
+        x = stack.pop()
+        out.append(x)
+        stack.extend(reversed(x.children))
     return out
+
+
+def _mark_joints_below(preorder: list[_MBody]) -> None:
+    """Set ``joint_below`` of every body (given in preorder): children before parents."""
+    for b in reversed(preorder):
+        b.joint_below = b.joint is not None or any(c.joint_below for c in b.children)
 
 
 def _default_ee(r: _Reader, world: _MBody) -> _MBody:
     """The end-effector body by the rule of the module docstring."""
     b = world
     while True:
-        branches = [c for c in b.children if c.has_joint_below()]
+        branches = [c for c in b.children if c.joint_below]
         if len(branches) > 1:
             names = ", ".join(c.label for c in branches)
             raise r.error(f"body[{b.label}]", f"the tree branches into several subtrees with joints (bodies {names}): "
@@ -519,7 +575,7 @@ def _default_ee(r: _Reader, world: _MBody) -> _MBody:
         if b.children:
             names = ", ".join(c.label for c in b.children)
             r.notes.append(f"the chain branches at body '{b.label}' into bodies without joints ({names}): "
-                           f"end-effector set to '{b.label}', pass ee_body to choose one")
+                           f"end-effector set to '{b.label}'; choose another with --ee-link NAME")
         return b
 
 
@@ -540,12 +596,14 @@ def load_mjcf(path: str | Path, *, ee_body: str | None = None, allow_massless: b
     r.check_sections()
     gravity = r.gravity()
     world = r.world()
-    bodies = _all_bodies(world)[1:]
+    preorder = _all_bodies(world)
+    _mark_joints_below(preorder)
+    bodies = preorder[1:]
     _check_unique_names(r, bodies)
     ee = _end_effector(r, world, bodies, ee_body)
     chain = _chain_bodies(r, world, bodies, ee)
-    joints, links, L_prev = _chain(r, world, bodies, chain, allow_massless)
-    anchor, T_A = _rigid_groups(world)
+    anchor, T_A = _rigid_groups(preorder)
+    joints, links, L_prev = _chain(r, bodies, chain, anchor, T_A, allow_massless)
     _note_summary(r, bodies, anchor, links, chain, ee)
     return Robot(
         name=root.get("model") or Path(path).stem,
@@ -580,7 +638,8 @@ def _end_effector(r: _Reader, world: _MBody, bodies: list[_MBody], ee_body: str 
             raise r.error("ee_body", f"no body named '{ee_body}' in the file")
         ee = found[0]
     if not ee.name:
-        raise r.error(f"body[{ee.label}]", "the end-effector body has no name (name it, or pass ee_body)")
+        raise r.error(f"body[{ee.label}]", "the end-effector body has no name (name it, or choose another with "
+                                            "--ee-link NAME)")
     return ee
 
 
@@ -600,7 +659,8 @@ def _chain_bodies(r: _Reader, world: _MBody, bodies: list[_MBody], ee: _MBody) -
     for b in bodies:
         if b.joint is not None and id(b) not in on_path:
             raise r.error(f"body[{b.label}].joint[{b.joint.name or '#'}]",
-                          f"joint off the chain world -> '{ee.label}' (serial chains only; remove it or pass ee_body)")
+                          f"joint off the chain world -> '{ee.label}' (serial chains only; remove it, or choose "
+                          "another end-effector with --ee-link NAME)")
     for b in chain:
         assert b.joint is not None
         if not b.joint.name:
@@ -627,12 +687,14 @@ def _note_summary(r: _Reader, bodies: list[_MBody], anchor: dict[int, _MBody | N
     r.notes.append(f"end-effector body: '{ee.name}'")
 
 
-def _rigid_groups(world: _MBody) -> tuple[dict[int, _MBody | None], dict[int, np.ndarray]]:
-    """For every body (by id): the body with a joint at or above it (None: the world) and
-    the body's pose in that body's MJCF frame (world frame for None)."""
+def _rigid_groups(preorder: list[_MBody]) -> tuple[dict[int, _MBody | None], dict[int, np.ndarray]]:
+    """For every body (by id; ``preorder``: the world and its descendants): the body with a
+    joint at or above it (None: the world) and the body's pose in that body's MJCF frame
+    (world frame for None)."""
+    world = preorder[0]
     anchor: dict[int, _MBody | None] = {id(world): None}
     T_A: dict[int, np.ndarray] = {id(world): np.eye(4)}
-    for b in _all_bodies(world)[1:]:
+    for b in preorder[1:]:
         assert b.parent is not None
         if b.joint is not None:
             anchor[id(b)], T_A[id(b)] = b, np.eye(4)
@@ -641,10 +703,15 @@ def _rigid_groups(world: _MBody) -> tuple[dict[int, _MBody | None], dict[int, np
     return anchor, T_A
 
 
-def _chain(r: _Reader, world: _MBody, bodies: list[_MBody], chain: list[_MBody],
-           allow_massless: bool) -> tuple[list[Joint], list[Link], np.ndarray]:
-    """Joints and links of the chain (module docstring); also the last link frame L_n."""
-    anchor, T_A = _rigid_groups(world)
+def _chain(r: _Reader, bodies: list[_MBody], chain: list[_MBody], anchor: dict[int, _MBody | None],
+           T_A: dict[int, np.ndarray], allow_massless: bool) -> tuple[list[Joint], list[Link], np.ndarray]:
+    """Joints and links of the chain (module docstring; ``anchor``, ``T_A`` from
+    :func:`_rigid_groups`); also the last link frame L_n."""
+    group: dict[int, list[_MBody]] = {}  # id of a body with a joint -> the bodies it moves, preorder
+    for m in bodies:
+        a = anchor[id(m)]
+        if a is not None:
+            group.setdefault(id(a), []).append(m)
     joints, links = [], []
     L_prev = np.eye(4)
     for b in chain:
@@ -654,11 +721,12 @@ def _chain(r: _Reader, world: _MBody, bodies: list[_MBody], chain: list[_MBody],
         placement = (L_prev @ T_A[id(b.parent)] @ b.T @ trans(j.pos) @ R_a
                      @ joint_motion(j.kind, -j.ref))
         L = rot4(axis_rotation(j.axis).T) @ trans(-j.pos)
-        members = [m for m in bodies if anchor[id(m)] is b]
+        members = group[id(b)]
         inertial = combine((m.inertial or Inertial.zero(), T_A[id(m)]) for m in members)
         where = f"body[{b.label}].inertial"
         try:
-            check_inertial(r.file, where, inertial, allow_massless=allow_massless)
+            check_inertial(r.file, where, inertial, allow_massless=allow_massless,
+                           massless_hint="load_mjcf(..., allow_massless=True) accepts massless bodies")
         except PhysicallyInvalidRobot as e:
             if len(members) == 1:
                 raise

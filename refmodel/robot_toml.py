@@ -30,13 +30,15 @@ read from URDF or MJCF, exported exactly): :mod:`refmodel.chain_toml`.
 
 Every error is a :class:`refmodel.errors.RobotFileError` whose message names the file
 and the field, e.g. ``arm.toml: links[2].inertia: principal moments ... break the
-triangle inequality``.
+triangle inequality``. Every number must be in its physical range
+(:mod:`refmodel.validation`: lengths, angles, masses, inertias, gear ratios, friction,
+gravity), e.g. ``arm.toml: links[0].rotor: 0.0 is outside the physical range of a gear
+ratio ...``.
 """
 
 from __future__ import annotations
 
 import json
-import tomllib
 from pathlib import Path
 from typing import Any, cast
 
@@ -44,9 +46,19 @@ import numpy as np
 
 from refmodel.chain_toml import chain_to_dict, joint_fields, parse_chain
 from refmodel.errors import RobotFileError
+from refmodel.file_reading import read_robot_bytes
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
-from refmodel.toml_fields import FieldReader
-from refmodel.validation import check_inertial
+from refmodel.toml_fields import FieldReader, parse_toml
+from refmodel.validation import (
+    INERTIA_MAX,
+    MASS_MAX,
+    check_friction,
+    check_gear_ratio,
+    check_inertial,
+    check_limits,
+    check_magnitude,
+    check_nonnegative,
+)
 
 TOP_KEYS = {"name", "source", "convention", "gravity", "kinematics_only", "base", "tool", "links"}
 LINK_KEYS = {
@@ -64,7 +76,10 @@ def _pose(r: FieldReader[RobotFileError], data: dict[str, Any],
     if key not in data:
         return None
     t = r.table(data[key], key, POSE_KEYS)
-    return (r.vector(t, "xyz", key, 3, (0.0, 0.0, 0.0)), r.vector(t, "rpy", key, 3, (0.0, 0.0, 0.0)))
+    xyz, rpy = r.vector(t, "xyz", key, 3, (0.0, 0.0, 0.0)), r.vector(t, "rpy", key, 3, (0.0, 0.0, 0.0))
+    check_magnitude(r.file, f"{key}.xyz", xyz, "length")
+    check_magnitude(r.file, f"{key}.rpy", rpy, "angle")
+    return xyz, rpy
 
 
 def _link(r: FieldReader[RobotFileError], raw: Any, i: int, kinematics_only: bool) -> tuple[DHRow, LinkSpec]:
@@ -75,6 +90,8 @@ def _link(r: FieldReader[RobotFileError], raw: Any, i: int, kinematics_only: boo
         raise r.fail(f"{f}.joint", f"unknown joint type {kind!r} (expected 'revolute' or 'prismatic')")
     row = DHRow(kind, r.number(t, "a", f), r.number(t, "alpha", f), r.number(t, "d", f),  # type: ignore[arg-type]
                 r.number(t, "theta", f))
+    for key in ("a", "alpha", "d", "theta"):
+        check_magnitude(r.file, f"{f}.{key}", getattr(row, key), "angle" if key in ("alpha", "theta") else "length")
     inertial, limits, fv, fs, rotor = link_fields(r, t, f, kinematics_only)
     name = r.string(t, "name", f, f"link{i + 1}")
     return row, LinkSpec(name, inertial, limits, fv, fs, rotor)
@@ -83,7 +100,8 @@ def _link(r: FieldReader[RobotFileError], raw: Any, i: int, kinematics_only: boo
 def link_fields(r: FieldReader[RobotFileError], t: dict[str, Any], f: str, kinematics_only: bool
                 ) -> tuple[Inertial, tuple[float, float] | None, float, float, Rotor | None]:
     """A link table's inertial data (checked), limits, viscous and Coulomb friction and rotor
-    (DH and chain files alike); ``kinematics_only``: mass, com and inertia may be omitted (zero)."""
+    (DH and chain files alike, ``t["joint"]`` already checked); ``kinematics_only``: mass, com
+    and inertia may be omitted (zero). Every value in its physical range (:mod:`refmodel.validation`)."""
     zero = 0.0 if kinematics_only else None
     mass = r.number(t, "mass", f, zero)
     com = r.vector(t, "com", f, 3, (0.0, 0.0, 0.0) if kinematics_only else None)
@@ -100,22 +118,20 @@ def link_fields(r: FieldReader[RobotFileError], t: dict[str, Any], f: str, kinem
     limits = None
     if "limits" in t:
         lo, hi = r.vector(t, "limits", f, 2)
-        if not lo < hi:
-            raise r.fail(f"{f}.limits", f"lower limit {lo} must be below upper limit {hi}")
+        check_limits(r.file, f"{f}.limits", str(t.get("joint")), lo, hi)
         limits = (lo, hi)
     fv = r.number(t, "viscous_friction", f, 0.0)
     fs = r.number(t, "coulomb_friction", f, 0.0)
-    for key, v in (("viscous_friction", fv), ("coulomb_friction", fs)):
-        if v < 0:
-            raise r.fail(f"{f}.{key}", f"friction coefficient must be >= 0, got {v}")
+    check_friction(r.file, f"{f}.viscous_friction", fv)
+    check_friction(r.file, f"{f}.coulomb_friction", fs, coulomb=True)
     rotor = None
     if "rotor" in t:
         rt = r.table(t["rotor"], f"{f}.rotor", ROTOR_KEYS)
         rotor = Rotor(r.number(rt, "inertia", f"{f}.rotor"), r.number(rt, "gear_ratio", f"{f}.rotor"),
                       r.number(rt, "mass", f"{f}.rotor", 0.0))
-        for key, v in (("inertia", rotor.inertia), ("mass", rotor.mass)):
-            if v < 0:
-                raise r.fail(f"{f}.rotor.{key}", f"must be >= 0, got {v}")
+        check_nonnegative(r.file, f"{f}.rotor.inertia", rotor.inertia, "a rotor inertia", "kg m^2", INERTIA_MAX)
+        check_gear_ratio(r.file, f"{f}.rotor.gear_ratio", rotor.gear_ratio)
+        check_nonnegative(r.file, f"{f}.rotor.mass", rotor.mass, "a rotor mass", "kg", MASS_MAX)
     return inertial, limits, fv, fs, rotor
 
 
@@ -130,6 +146,7 @@ def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: 
     if convention not in ("dh", "mdh"):
         raise r.fail("convention", f"unknown convention {convention!r} (expected 'dh', 'mdh' or 'chain')")
     gravity = cast(tuple[float, float, float], r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81)))
+    check_magnitude(file, "gravity", gravity, "gravity")
     ko = data.get("kinematics_only", False)
     if not isinstance(ko, bool):
         raise r.fail("kinematics_only", f"expected true or false, got {ko!r}")
@@ -151,17 +168,13 @@ def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: 
 
 
 def load_robot_toml(path: str | Path, *, allow_massless: bool = False) -> Robot:
-    """Read and validate a TOML robot file; errors name the file and the field."""
+    """Read and validate a TOML robot file; errors name the file and the field (a missing
+    file, a directory, one too large, not UTF-8, not TOML, nested too deeply: ``file`` or
+    ``toml``)."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as e:
-        raise RobotFileError(str(path), "file", f"cannot read: {e}") from e
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise RobotFileError(str(path), "toml", f"not valid TOML: {e}") from e
-    return parse_robot(data, str(path), allow_massless=allow_massless)
+    file = str(path)
+    data = parse_toml(file, read_robot_bytes(file, path), RobotFileError)
+    return parse_robot(data, file, allow_massless=allow_massless)
 
 
 def robot_to_dict(robot: Robot) -> dict[str, Any]:

@@ -6,16 +6,65 @@ of a value, the keys of a table and the presence of required fields, and raises 
 caller's error class, built as ``error(file, field, problem)``, with the dotted field
 (``links[2].inertia.xx``) at fault.
 Numbers are finite floats from TOML integers or floats (a boolean is not a number here).
+:func:`parse_toml` reads the text itself, with the same errors (not UTF-8, not TOML, empty,
+nested too deeply for the recursive parser of :mod:`tomllib`, a dotted key so long that
+tomllib would take minutes: :func:`check_dotted_keys`).
 """
 
 from __future__ import annotations
 
 import math
+import re
+import tomllib
 from collections.abc import Callable, Collection
 from typing import Any, Generic, TypeVar
 
+from refmodel.file_reading import brief
+
 E = TypeVar("E", bound=Exception)
 T = TypeVar("T")
+
+
+def parse_toml(file: str, data: bytes | str, error: Callable[[str, str, str], E]) -> dict[str, Any]:
+    """The TOML document ``data`` (bytes are UTF-8) of ``file`` as tables; every problem raises
+    ``error(file, field, problem)`` with field ``file`` (not UTF-8) or ``toml`` (empty, not
+    valid TOML, or arrays / inline tables nested so deeply, hundreds of levels, that the
+    recursive parser of :mod:`tomllib` runs out of stack: robocheck's files nest a few)."""
+    if isinstance(data, bytes):
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise error(file, "file", f"not UTF-8 text (byte {e.start} is {data[e.start:e.start + 1]!r}): "
+                                      "TOML files are UTF-8") from None
+    else:
+        text = data
+    if not text.strip():
+        raise error(file, "toml", "empty file (expected a TOML document)")
+    check_dotted_keys(file, text, error, "toml")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise error(file, "toml", f"not valid TOML: {e}") from None
+    except RecursionError:
+        raise error(file, "toml", "arrays or inline tables nested too deeply to read (hundreds of levels; "
+                                  "robocheck's TOML files nest them a few levels at most)") from None
+
+
+#: Parts of a dotted key (``a.b.c = 1``): tomllib takes time and memory quadratic in them
+#: (10,000 parts: 1.3 s and 400 MB; 40,000, an 80 KB line: 40 s and 9 GB).
+MAX_DOTTED_PARTS = 64
+_STRINGS = re.compile(r'"""[\s\S]*?"""|\'\'\'[\s\S]*?\'\'\'|"(?:\\.|[^"\\\n])*"|\'[^\'\n]*\'|#[^\n]*')
+_KEY_PART = r'(?:[A-Za-z0-9_-]++|"")'  # a bare key, or a quoted one (strings are blanked first)
+_DOTTED = re.compile(rf"(?<![A-Za-z0-9_-]){_KEY_PART}(?:[ \t]*+\.[ \t]*+{_KEY_PART}){{{MAX_DOTTED_PARTS},}}")
+
+
+def check_dotted_keys(file: str, text: str, error: Callable[[str, str, str], Exception], field: str) -> None:
+    """Refuse, before tomllib reads it, a dotted key of more than :data:`MAX_DOTTED_PARTS` parts
+    (strings and comments blanked first; linear: possessive quantifiers, a look-behind)."""
+    found = _DOTTED.search(_STRINGS.sub('""', text))
+    if found:
+        raise error(file, field, f"a dotted key of more than {MAX_DOTTED_PARTS} parts ({brief(found.group(), 40)}): "
+                                 "reading it takes time and memory quadratic in its length")
 
 
 def dotted(field: str, key: str) -> str:
@@ -41,7 +90,8 @@ class FieldReader(Generic[E]):
         if allowed is not None:
             unknown = sorted(set(value) - set(allowed))
             if unknown:
-                raise self.fail(dotted(field, unknown[0]), f"unknown key (allowed: {', '.join(sorted(allowed))})")
+                raise self.fail(dotted(field, brief(unknown[0])),
+                                f"unknown key (allowed: {', '.join(sorted(allowed))})")
         return value
 
     def _default(self, where: str, default: T | None, missing: str) -> T:
@@ -53,7 +103,7 @@ class FieldReader(Generic[E]):
     def scalar(self, where: str, v: Any) -> float:
         """A finite float from a TOML integer or float (bool is not a number here)."""
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise self.fail(where, f"expected a number, got {type(v).__name__} {v!r}")
+            raise self.fail(where, f"expected a number, got {type(v).__name__} {brief(repr(v))}")
         try:
             x = float(v)
         except OverflowError:
@@ -88,5 +138,5 @@ class FieldReader(Generic[E]):
             return self._default(where, default, "string")
         v = table[key]
         if not isinstance(v, str):
-            raise self.fail(where, f"expected a string, got {type(v).__name__} {v!r}")
+            raise self.fail(where, f"expected a string, got {type(v).__name__} {brief(repr(v))}")
         return v

@@ -48,14 +48,19 @@ Choice of the chain (serial chains only):
   with two or more child subtrees containing moving joints (Panda: the two prismatic
   fingers on ``panda_hand``) or, past the last moving joint, with two or more fixed child
   joints (UR5: ``ee_link`` and ``tool0`` on ``wrist_3_link``). That link is the
-  end-effector and ``Robot.notes`` names the branches; pass ``ee_link`` to pick one.
+  end-effector and ``Robot.notes`` names the branches; ``ee_link`` (``--ee-link NAME`` on
+  the command line) picks another.
 
 Moving joints off the chain are dropped with their subtrees (named in ``Robot.notes``,
 with the mass left out). Revolute and continuous joints become "revolute" (continuous:
 no limits), prismatic stays "prismatic", floating and planar joints are refused, mimic
-joints are refused on the chain (allowed, because dropped, off it). Every problem is a
-:class:`refmodel.errors.RobotFileError` ``FILE: FIELD: problem`` with fields such as
-``joint[panda_joint3].axis`` or ``link[panda_link2].inertial.mass``.
+joints are refused on the chain (allowed, because dropped, off it). Every number must be
+in its physical range (:mod:`refmodel.validation`; joint limits included: an unlimited joint
+is ``continuous``). Every problem is a :class:`refmodel.errors.RobotFileError` ``FILE:
+FIELD: problem`` with fields such as ``joint[panda_joint3].axis`` or
+``link[panda_link2].inertial.mass``.
+
+Loading is linear in the size of the file (a 10,000-joint chain: reports/bench/loading.py).
 """
 
 from __future__ import annotations
@@ -72,10 +77,20 @@ from pathlib import Path
 import numpy as np
 
 from refmodel.errors import PhysicallyInvalidRobot, RobotFileError
+from refmodel.file_reading import brief
 from refmodel.inertia import combine
 from refmodel.robot import Inertial, Joint, Link, Robot
 from refmodel.transforms import rot4, xyz_rpy
-from refmodel.validation import REL_TOL, check_inertial
+from refmodel.validation import (
+    REL_TOL,
+    check_friction,
+    check_gyration,
+    check_inertia_components,
+    check_inertial,
+    check_limit_value,
+    check_magnitude,
+    check_mass,
+)
 from refmodel.xml_files import local_name, read_root
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -104,6 +119,18 @@ def axis_rotation(a: np.ndarray) -> np.ndarray:
     vh = v / s
     S = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
     return np.eye(3) + S + (1.0 - c) * (np.outer(vh, vh) - np.eye(3))
+
+
+def unit_vector(v: np.ndarray) -> tuple[np.ndarray, float]:
+    """``v / |v|`` and ``|v|`` without overflow or underflow (scaled by its largest component
+    first: 1e300 components give the direction, not a zero vector); a zero vector gives zeros."""
+    v = np.asarray(v, dtype=float)
+    big = float(np.abs(v).max())
+    if big == 0.0:
+        return np.zeros_like(v), 0.0
+    s = v / big
+    n = float(np.linalg.norm(s))
+    return s / n, big * n
 
 
 # --------------------------------------------------------------------- raw parsing
@@ -167,16 +194,16 @@ class _Parser:
             value = float(t)
             if np.isfinite(value):
                 return value
-            raise self.error(field, f"non-finite value '{t}' (overflows a double)")
+            raise self.error(field, f"non-finite value '{brief(t)}' (overflows a double)")
         if _NONFINITE.fullmatch(t):
-            raise self.error(field, f"non-finite value '{t}'")
+            raise self.error(field, f"non-finite value '{brief(t)}'")
         hint = " (unexpanded xacro?)" if "$" in t else ""
-        raise self.error(field, f"could not parse '{t}' as a number{hint}")
+        raise self.error(field, f"could not parse '{brief(t)}' as a number{hint}")
 
     def vector(self, text: str, field: str, n: int = 3) -> np.ndarray:
         parts = text.split()
         if len(parts) != n:
-            raise self.error(field, f"expected {n} numbers, got '{text.strip()}'")
+            raise self.error(field, f"expected {n} numbers, got '{brief(text.strip())}'")
         return np.array([self.number(p, field) for p in parts])
 
     def origin(self, el: ET.Element, field: str) -> np.ndarray:
@@ -186,6 +213,8 @@ class _Parser:
             return np.eye(4)
         xyz = self.vector(o.get("xyz", "0 0 0"), f"{field}.origin.xyz")
         rpy = self.vector(o.get("rpy", "0 0 0"), f"{field}.origin.rpy")
+        check_magnitude(self.file, f"{field}.origin.xyz", xyz, "length")
+        check_magnitude(self.file, f"{field}.origin.rpy", rpy, "angle")
         return xyz_rpy(xyz, rpy)
 
     def link(self, el: ET.Element, index: int) -> _ULink:
@@ -199,11 +228,14 @@ class _Parser:
         if me is None:
             raise self.error(f"{f}.mass", "missing <mass> in <inertial>")
         m = self.number(self.attr(me, "value", f"{f}.mass"), f"{f}.mass")
+        check_magnitude(self.file, f"{f}.mass", m, "mass")
         te = _child(ie, "inertia")
         if te is None:
             raise self.error(f"{f}.inertia", "missing <inertia> in <inertial>")
         c = {k: self.number(self.attr(te, k, f"{f}.inertia.{k}"), f"{f}.inertia.{k}")
              for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+        for k, value in c.items():
+            check_inertia_components(self.file, f"{f}.inertia.{k}", value)
         I_o = np.array([[c["ixx"], c["ixy"], c["ixz"]],
                         [c["ixy"], c["iyy"], c["iyz"]],
                         [c["ixz"], c["iyz"], c["izz"]]])
@@ -231,10 +263,9 @@ class _Parser:
         if jtype in _MOVING:
             ae = _child(el, "axis")
             a = self.vector(ae.get("xyz", "1 0 0") if ae is not None else "1 0 0", f"{f}.axis")
-            norm = float(np.linalg.norm(a))
+            axis, norm = unit_vector(a)
             if not norm > 1e-12:
                 raise self.error(f"{f}.axis", f"zero axis {a.tolist()}")
-            axis = a / norm
             le = _child(el, "limit")
             if jtype != "continuous":
                 if le is None:
@@ -243,14 +274,15 @@ class _Parser:
                 hi = self.number(le.get("upper", "0"), f"{f}.limit.upper")
                 if lo > hi:
                     raise self.error(f"{f}.limit", f"lower {lo} > upper {hi}")
+                for key, value in (("lower", lo), ("upper", hi)):
+                    check_limit_value(self.file, f"{f}.limit.{key}", jtype, value)
                 limits = (lo, hi)
             de = _child(el, "dynamics")
             if de is not None:
                 damping = self.number(de.get("damping", "0"), f"{f}.dynamics.damping")
                 friction = self.number(de.get("friction", "0"), f"{f}.dynamics.friction")
-                for key, value in (("damping", damping), ("friction", friction)):
-                    if value < 0:
-                        raise self.error(f"{f}.dynamics.{key}", f"must be >= 0, got {value}")
+                check_friction(self.file, f"{f}.dynamics.damping", damping)
+                check_friction(self.file, f"{f}.dynamics.friction", friction, coulomb=True)
             me = _child(el, "mimic")
             if me is not None:
                 mimic = self.attr(me, "joint", f"{f}.mimic")
@@ -302,14 +334,16 @@ def _build_tree(p: _Parser, links: list[_ULink], joints: list[_UJoint]) -> _Tree
     if not roots:
         raise p.error("robot", "no root link (every link is a joint's child: the joints form a cycle)")
     if len(roots) > 1:
-        raise p.error("robot", f"several root links {roots} (the links do not form one tree)")
+        shown = roots if len(roots) <= 5 else [*roots[:5], f"... {len(roots)} in all"]
+        raise p.error("robot", f"several root links {shown} (the links do not form one tree)")
     order, stack = [], [roots[0]]
     while stack:
         name = stack.pop()
         order.append(name)
         stack.extend(j.child for j in reversed(children[name]))
     if len(order) != len(L):
-        lost = next(name for name in L if name not in set(order))
+        reached = set(order)
+        lost = next(name for name in L if name not in reached)
         raise p.error(f"joint[{parent_joint[lost].name}]", f"joints form a cycle through link '{lost}'")
     return _Tree(L, J, parent_joint, children, roots[0], order)
 
@@ -331,7 +365,8 @@ def _default_ee(tree: _Tree) -> tuple[str, list[str]]:
         names = ", ".join(j.name for j in (branches or kids))
         what = "branches with moving joints (at joints " if branches else "fixed joints ("
         return link, [f"the tree branches at link '{link}' into {len(branches or kids)} {what}{names}): "
-                      f"end-effector set to '{link}', pass ee_link to choose a branch"]
+                      f"end-effector set to '{link}'; choose another with --ee-link NAME (or ee_link = ... "
+                      "in a chain TOML)"]
 
 
 def _check_member(file: str, link: _ULink) -> None:
@@ -343,6 +378,7 @@ def _check_member(file: str, link: _ULink) -> None:
     m, I = link.inertial.mass, link.inertial.inertia
     if m < 0:
         raise PhysicallyInvalidRobot(file, f"{where}.mass", f"mass must be >= 0, got {m}")
+    check_mass(file, f"{where}.mass", m)
     scale = float(np.abs(I).max())
     if m == 0:
         if scale > 0:
@@ -358,6 +394,7 @@ def _check_member(file: str, link: _ULink) -> None:
             file, f"{where}.inertia",
             f"principal moments {w.tolist()} break the triangle inequality I1 + I2 >= I3",
         )
+    check_gyration(file, f"{where}.inertia", m, float(w[2]), point_mass_ok=True)
 
 
 # -------------------------------------------------------------------------- loader
@@ -467,12 +504,15 @@ def _bodies(
     """
     joints, links = [], []
     F_prev = np.eye(4)  # link frame in the previous body, R_a(j-1)^T
+    group: dict[str | None, list[_ULink]] = {}  # moving joint -> the links of its body, in tree order
+    for lk in tree.order:
+        group.setdefault(groups.anchor[lk], []).append(tree.links[lk])
     for j in chain:
         assert j.axis is not None  # chain joints are moving joints, whose axis the parser always sets
-        R_a = rot4(axis_rotation(j.axis))
-        placement = F_prev @ groups.T_AL[j.parent] @ j.origin @ R_a
-        F = rot4(axis_rotation(j.axis).T)
-        members = [tree.links[lk] for lk in tree.order if groups.anchor[lk] == j.name]
+        R = axis_rotation(j.axis)
+        placement = F_prev @ groups.T_AL[j.parent] @ j.origin @ rot4(R)
+        F = rot4(R.T)
+        members = group[j.name]
         body = _merged_body(file, j, members, groups, allow_massless)
         if len(members) > 1:
             notes.append(f"merged by fixed joints into the body of joint '{j.name}': links "
@@ -501,7 +541,8 @@ def _merged_body(file: str, j: _UJoint, members: list[_ULink], groups: _Groups, 
     body = combine((lk.inertial, groups.T_AL[lk.name]) for lk in members)
     where = f"link[{j.child}].inertial"
     try:
-        check_inertial(file, where, body, allow_massless=allow_massless)
+        check_inertial(file, where, body, allow_massless=allow_massless,
+                       massless_hint="load_urdf(..., allow_massless=True) accepts massless bodies")
     except PhysicallyInvalidRobot as e:
         extra = [lk.name for lk in members[1:]]
         if not extra:
@@ -519,9 +560,10 @@ def _tree_notes(tree: _Tree, groups: _Groups, on_chain: set[str]) -> list[str]:
     world = [tree.links[lk] for lk in tree.order if anchor[lk] is None]
     notes = [f"ignored (fixed to the world): links {', '.join(lk.name for lk in world)} "
              f"({_mass_note(world)})"]
+    kept: set[str | None] = {*on_chain, None}  # groups of the chain's bodies and of the world
     for j in tree.joints.values():
-        if j.moving and j.name not in on_chain and anchor[j.parent] in on_chain | {None}:
-            sub = [lk for lk in tree.order if _below(tree, lk, j.child)]
+        if j.moving and j.name not in on_chain and anchor[j.parent] in kept:
+            sub = _subtree(tree, j.child)
             moving = [tree.parent_joint[lk].name for lk in sub if tree.parent_joint[lk].moving]
             notes.append(f"dropped branch at link '{j.parent}': joints {', '.join(moving)}, links "
                          f"{', '.join(sub)} ({_mass_note([tree.links[lk] for lk in sub])} not included)")
@@ -531,14 +573,14 @@ def _tree_notes(tree: _Tree, groups: _Groups, on_chain: set[str]) -> list[str]:
     return notes
 
 
-def _below(tree: _Tree, link: str, top: str) -> bool:
-    """True when ``link`` is ``top`` or one of its descendants."""
-    while True:
-        if link == top:
-            return True
-        if link == tree.root:
-            return False
-        link = tree.parent_joint[link].parent
+def _subtree(tree: _Tree, top: str) -> list[str]:
+    """``top`` and its descendants, in tree order (preorder, document order)."""
+    out, stack = [], [top]
+    while stack:
+        name = stack.pop()
+        out.append(name)
+        stack.extend(j.child for j in reversed(tree.children[name]))
+    return out
 
 
 # ------------------------------------------------------------- example-robot-data

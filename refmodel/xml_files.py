@@ -1,8 +1,11 @@
 """Reading the root element of an XML robot file (URDF, MJCF) with one-line errors.
 
-Both robot formats robocheck reads are XML; a file that cannot be read, is not well-formed
-or has another root element than its format's is a :class:`refmodel.errors.RobotFileError`
-``FILE: FIELD: problem`` (``file``, ``xml`` or the expected root tag).
+Both robot formats robocheck reads are XML; a file that cannot be read (missing, a
+directory, too large: :mod:`refmodel.file_reading`), is not well-formed (expat's own limits
+refuse entity expansion bombs) or has another root element than its format's is a
+:class:`refmodel.errors.RobotFileError` ``FILE: FIELD: problem`` (``file``, ``xml`` or the
+expected root tag). Deep nesting is no problem here: the parser and the tree are not
+recursive (the readers walk the tree without recursion too).
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from refmodel.errors import RobotFileError
+from refmodel.file_reading import read_robot_bytes
 
 
 def local_name(tag: object) -> str:
@@ -21,10 +25,9 @@ def local_name(tag: object) -> str:
 def read_root(file: str, path: Path, expected: str) -> ET.Element:
     """The root element of the XML file at ``path`` (named ``file`` in errors), which must be
     ``<expected>``."""
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise RobotFileError(file, "file", f"cannot read ({e.strerror or e})") from None
+    data = read_robot_bytes(file, path)
+    if not data.strip():
+        raise RobotFileError(file, "xml", "empty file (expected an XML document)")
     try:
         root = ET.fromstring(data)
     except (ET.ParseError, ValueError, LookupError) as e:

@@ -1,7 +1,9 @@
 """The ``robocheck`` command line: run, eval, cases, and the commands of PLUGIN_COMMANDS (exercise, bench, export).
 
-Exit codes: 0 all within tolerance, 1 discrepancies found, 2 bad input or usage (a
-one-line message naming the file and field, never a traceback).
+Exit codes: 0 all within tolerance, 1 discrepancies found (``run``) or the engine failed
+(``eval``: one line naming the engine, the step and the exception, as ``run``'s error row),
+2 bad input or usage (a one-line message naming the file and field, never a traceback;
+docs/input-limits.md lists what is refused).
 """
 
 from __future__ import annotations
@@ -15,6 +17,9 @@ from typing import Any, NoReturn
 from refmodel.errors import RobocheckError
 
 VECTOR_OPTIONS = {"--q", "--qd", "--qdd", "--tau", "--wrench"}
+#: Options taking one number, which may be negative ("--tol -1e-8": argparse reads "-1e-8" as an option).
+NUMBER_OPTIONS = {"--n", "--seed", "--tol", "--n-batch", "--repeat", "--n-single", "--n-run", "--n-memory",
+                  "--samples"}
 
 #: Further sub-commands, each a module with ``HELP``, ``add_arguments(parser)`` and
 #: ``main(args) -> int`` (exit code); such a module keeps its heavy imports inside ``main``.
@@ -22,9 +27,15 @@ PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench.c
                    "export": "reports.export_command"}
 
 
+def one_line(text: str) -> str:
+    """``text`` with every unprintable character escaped (a newline in a link name or a path
+    is written ``\\n``), so that an error message stays one line."""
+    return "".join(ch if ch.isprintable() else repr(ch)[1:-1] for ch in text)
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line, exit 2 (argparse's own code)
-        self.exit(2, f"robocheck: error: {message}\n")
+        self.exit(2, f"robocheck: error: {one_line(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,10 +43,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     run = sub.add_parser("run", help="cross-check robots x engines and write the HTML report")
-    run.add_argument("--robots", help="comma-separated bundled names or .toml/.urdf paths (default: all bundled)")
+    run.add_argument("robot_args", nargs="*", metavar="ROBOT",
+                     help="bundled robot names or .toml/.urdf/.xml paths (or --robots; default: all bundled)")
+    run.add_argument("--robots", help="comma-separated bundled names or .toml/.urdf/.xml paths (default: all bundled)")
     run.add_argument("--engines", help="comma-separated engine names or module:attribute (default: all available)")
-    run.add_argument("--n", type=int, default=100, help="states per robot (default 100)")
-    run.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    run.add_argument("--n", type=int, default=100, help="states per robot (default 100; refused when the run "
+                                                        "would not fit in memory, see docs/input-limits.md)")
+    run.add_argument("--seed", type=int, default=0, help="random seed, 0 to 2**32 - 1 (default 0)")
     run.add_argument("--quantities", help="comma-separated subset of fk,J,M,C,bias,g,tau,qdd,static_torque,T,U")
     run.add_argument("--tol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
     run.add_argument("--rotor-model", default="armature", choices=("armature", "full"),
@@ -44,7 +58,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="engine models: built by the adapters from robocheck's description, read by each engine's "
                           "own importer from the robot file (native; DH robots through their URDF/MJCF export), "
                           "or both side by side (default)")
-    run.add_argument("--out", default="robocheck-report", help="output folder (default ./robocheck-report)")
+    run.add_argument("--ee-link", help="end-effector link (URDF) or body (MJCF) of every such robot given as a path")
+    run.add_argument("--out", default="robocheck-report",
+                     help="output folder: new, empty, or a report folder (default ./robocheck-report)")
     run.add_argument("--resume", action="store_true", help="complete an interrupted run in --out")
     run.add_argument("--properties", action="store_true",
                      help="also run the property suite (cases.properties) on the engines and report it")
@@ -55,6 +71,7 @@ def build_parser() -> argparse.ArgumentParser:
     ev = sub.add_parser("eval", help="one robot, one engine, one configuration: JSON out")
     ev.add_argument("robot", help="bundled robot name or path to a .toml/.urdf file")
     ev.add_argument("--engine", default="refmodel", help="engine name or module:attribute")
+    ev.add_argument("--ee-link", help="end-effector link (URDF) or body (MJCF) instead of the robot's default")
     ev.add_argument("--build", default="built", choices=("built", "native"),
                     help="the engine's model: built by the adapter (default) or read by its own importer")
     ev.add_argument("--q", required=True, help="joint positions, comma-separated")
@@ -80,23 +97,35 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_eval(args: argparse.Namespace) -> int:
-    from adapters.registry import make_engine
+    from adapters.registry import EngineFailed, make_engine
     from cases.catalog import resolve_robot
-    from reports.eval_command import eval_quantities, parse_quantities, parse_state
+    from reports.budget import check_eval
+    from reports.eval_command import check_invertible, check_needs, eval_quantities, parse_quantities, parse_state
 
-    robot = resolve_robot(args.robot)
+    robot = resolve_robot(args.robot, ee_link=args.ee_link)
     n = robot.n
     quantities = parse_quantities(args.quantities)
     state, given = parse_state(n, args.q, args.qd, args.qdd, args.tau, args.wrench)
-    engine = make_engine(args.engine, robot, args.rotor_model, build=args.build)
+    check_needs(quantities, given)
+    check_eval(args.robot, n, quantities, args.engine)  # before the engine's model is built
+    if "qdd" in quantities:
+        check_invertible(robot, args.robot, state.q, args.rotor_model or "armature")
+    try:
+        engine = make_engine(args.engine, robot, args.rotor_model, build=args.build)
+    except RobocheckError:
+        raise
+    except Exception as e:  # the engine's own code failed: as run's error row, one line (exit 1)
+        first = f"{type(e).__name__}: {e}".splitlines()[0]
+        raise EngineFailed(f"engine {args.engine!r}: building it for {robot.name} failed: {first}") from e
     out = {"robot": robot.name, "engine": args.engine, "build": args.build, "n": n, "q": state.q.tolist(),
            "qd": state.qd.tolist()}
     if args.rotor_model:
         out["rotor_model"] = args.rotor_model
-    out.update(eval_quantities(engine, state, given, quantities))
+    out.update(eval_quantities(engine, state, given, quantities, args.engine))
+    text = json.dumps(out, indent=2, allow_nan=False)  # eval_quantities wrote non-finite values as null
     for note in robot.notes:  # e.g. URDF links without inertial data, dropped branches
-        print(f"robocheck: note: {note}", file=sys.stderr)
-    print(json.dumps(out, indent=2))
+        print(f"robocheck: note: {one_line(note)}", file=sys.stderr)
+    print(text)
     return 0
 
 
@@ -120,19 +149,50 @@ def cmd_cases(args: argparse.Namespace) -> int:
     return 0
 
 
+def _names(option: str, text: str | None) -> list[str] | None:
+    """The comma-separated names of ``option``: None when not given; an empty list or name is a usage error."""
+    from reports.vectors import UsageError
+
+    if text is None:
+        return None
+    names = [t.strip() for t in text.split(",")]
+    if not any(names):
+        raise UsageError(f"{option}: empty list")
+    for i, name in enumerate(names):
+        if not name:
+            raise UsageError(f"{option}[{i}]: empty name in {text!r}")
+    return names
+
+
+def run_robots(args: argparse.Namespace) -> list[str] | None:
+    """The robots of ``run``: its arguments or --robots (not both); None: every bundled robot."""
+    from reports.vectors import UsageError
+
+    listed = _names("--robots", args.robots)
+    if args.robot_args and listed is not None:
+        raise UsageError(f"robots: given both as arguments ({' '.join(args.robot_args)}) and with --robots "
+                         f"({args.robots}): give them one way")
+    for spec in args.robot_args:
+        if not spec.strip():
+            raise UsageError("robots: empty robot argument")
+    return list(args.robot_args) or listed
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from reports.run import run, settings_from
     from reports.summary import print_summary
 
-    def split(text: str | None) -> list[str] | None:
-        return [t.strip() for t in text.split(",") if t.strip()] if text else None
-
-    settings = settings_from(split(args.robots), split(args.engines), args.n, args.seed, split(args.quantities),
-                             args.tol, args.rotor_model, args.build)
+    settings = settings_from(run_robots(args), _names("--engines", args.engines), args.n, args.seed,
+                             _names("--quantities", args.quantities), args.tol, args.rotor_model, args.build,
+                             ee_link=args.ee_link)
     if args.properties:
         from reports.property_suite import check_available
 
         check_available()  # before anything is written (exit 2)
+    if not args.out.strip():
+        from reports.vectors import UsageError
+
+        raise UsageError("--out: empty path")
     out = Path(args.out)
     summary = run(settings, out, resume=args.resume, properties=args.properties_profile if args.properties else None)
     print_summary(summary, out)
@@ -149,7 +209,13 @@ def main(argv: list[str] | None = None) -> int:
     from reports.vectors import glue_negative_values
 
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = build_parser().parse_args(glue_negative_values(argv, VECTOR_OPTIONS))
+    parser = build_parser()
+    args, extra = parser.parse_known_args(glue_negative_values(argv, VECTOR_OPTIONS | NUMBER_OPTIONS))
+    if extra:  # run's robots may also follow its options: robocheck run a.toml --n 5 b.urdf
+        if args.command == "run" and not any(e.startswith("-") for e in extra):
+            args.robot_args = [*args.robot_args, *extra]
+        else:
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         commands = {"eval": cmd_eval, "cases": cmd_cases, "run": cmd_run}
         if args.command in commands:
@@ -157,9 +223,9 @@ def main(argv: list[str] | None = None) -> int:
         import importlib
 
         return int(importlib.import_module(PLUGIN_COMMANDS[args.command]).main(args))
-    except RobocheckError as e:
-        print(f"robocheck: error: {e}", file=sys.stderr)
-        return 2
+    except RobocheckError as e:  # bad input: 2; an engine's own failure (EngineFailed, eval) declares 1
+        print(f"robocheck: error: {one_line(str(e))}", file=sys.stderr)
+        return int(getattr(e, "exit_code", 2))
     except KeyboardInterrupt:
         print("robocheck: interrupted", file=sys.stderr)
         return 130

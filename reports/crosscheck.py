@@ -279,8 +279,27 @@ def _rows(engine: str, quantity: str, ev: Evaluation, ref: Evaluation, scales: t
         with np.errstate(invalid="ignore"):
             ok = np.isfinite(rel) & (rel <= tol)  # tp.verdict, vectorised
         verdict = np.where(ok, tp.VERDICTS.index(tp.AGREES), tp.VERDICTS.index(tp.DISCREPANCY))
+        if sub == "U" and not ok.all():
+            datum = _datum_offset(ref.values, ev.values, scale * base_tol)
+            if datum is not None:
+                out.append(_block(engine, sub, err, scale, tol, tp.MODELLING, ev.errors, message=datum))
+                continue
         out.append(_block(engine, sub, err, scale, tol, verdict, ev.errors))
     return out
+
+
+def _datum_offset(ref: np.ndarray, val: np.ndarray, atol: float) -> str | None:
+    """The message of a potential energy that differs by one constant on every sample (another
+    datum, the zero of U: Siciliano 7.1.3 defines U up to a constant, and g = dU/dq does not see
+    it), None when the difference is not a constant within ``atol``."""
+    d = np.asarray(val, dtype=float) - np.asarray(ref, dtype=float)
+    if len(d) < 2 or not np.isfinite(d).all():
+        return None
+    c = float(np.median(d))
+    if np.abs(d - c).max() > atol:
+        return None
+    return (f"potential energy datum: U differs by the constant {c:.6g} J on every sample (another zero of U; "
+            "g = dU/dq is the same)")
 
 
 def _rotor_rows(robot: Robot, states: State, ref: dict[str, Evaluation], scales: tp.RobotScales,

@@ -17,6 +17,7 @@ pandas; ``tests/test_csv_rows.py`` checks byte equality with pandas).
 
 from __future__ import annotations
 
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -88,8 +89,14 @@ def csv_text(df: pd.DataFrame) -> str:
     return "".join(_pieces(df))
 
 
-def write_csv(df: pd.DataFrame, path: Path) -> None:
-    """Write ``df`` to ``path`` as :func:`csv_text` (UTF-8; the pieces written one after the other)."""
+def write_csv(df: pd.DataFrame, path: Path) -> tuple[int, int]:
+    """Write ``df`` to ``path`` as :func:`csv_text` (UTF-8; the pieces written one after the
+    other); returns the file's size in bytes and its CRC-32 (what a resumed run checks a
+    part by, :mod:`reports.parts`)."""
+    size, crc = 0, 0
     with Path(path).open("wb") as fh:
         for piece in _pieces(df):
-            fh.write(piece.encode("utf-8"))
+            data = piece.encode("utf-8")
+            fh.write(data)
+            size, crc = size + len(data), zlib.crc32(data, crc)
+    return size, crc

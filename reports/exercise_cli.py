@@ -107,6 +107,10 @@ def _check(args: argparse.Namespace) -> int:
 
     if args.samples < 1 or args.samples > 10_000:
         raise AnswerError("--samples", "", f"expected 1..10000, got {args.samples}")
+    if args.seed < 0:
+        raise AnswerError("--seed", "", f"expected a non-negative integer, got {args.seed}")
+    if args.html:
+        check_html_path(Path(args.html))  # before the work, so that a bad path costs nothing
     ex = load_exercise(args.exercise)
     answer = load_answer(args.answer, ex)  # parsed and validated before any SymPy work
 
@@ -187,15 +191,30 @@ def render_html(result: Any, path: Path) -> Path:
         result=result, css=(templates / "report.css").read_text(encoding="utf-8"),
         n_ok=sum(e.verdict == "correct" for e in result.entries),
         n_checked=sum(e.verdict != "not checked" for e in result.entries))
+    check_html_path(path)
+    tmp = path.with_name(path.name + ".part")
     try:
         if path.parent and not path.parent.exists():
             path.parent.mkdir(parents=True)
-        tmp = path.with_name(path.name + ".part")
         tmp.write_text(html, encoding="utf-8")
         os.replace(tmp, path)
     except OSError as e:
-        raise RobocheckError(f"{path}: --html: cannot write ({e.strerror})") from None
+        tmp.unlink(missing_ok=True)
+        raise RobocheckError(f"{path}: --html: cannot write ({e.strerror or e})") from None
     return path
+
+
+def check_html_path(path: Path) -> None:
+    """Refuse an --html path that cannot become a page: a directory, or under a file."""
+    from refmodel.errors import RobocheckError
+
+    if path.is_dir():
+        raise RobocheckError(f"{path}: --html: is a directory (give the page's file name, e.g. {path / 'check.html'})")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise RobocheckError(f"{path}: --html: {parent} is a file, not a folder")
+            break
 
 
 if __name__ == "__main__":  # pragma: no cover

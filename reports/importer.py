@@ -28,7 +28,8 @@ from reports.rows import engine_label, split_label
 #: The localisation's parameters of a body's inertial data (:mod:`reports.localise`).
 _INERTIAL = {"mass": "mass", "com": "origin xyz", "inertia": "inertia / origin rpy"}
 #: Its parameters of a link frame: joint j's placement or axis.
-_FRAME = {"placement": "origin", "joint type/axis": "axis"}
+_FRAME = {"placement": "origin", "axis": "axis", "joint type": "type", "joint value": "origin (zero position) / limit",
+          "convention": "DH table"}
 
 
 def file_element(robot: Robot, finding: dict[str, Any]) -> str:

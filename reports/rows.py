@@ -12,6 +12,7 @@ a resumed run assembles the same table as an uninterrupted one.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 import pandas as pd
@@ -75,8 +76,8 @@ def from_codes(codes: np.ndarray, labels: list[str], like: pd.Categorical | None
     return pd.Categorical.from_codes(remapped, categories=pd.Index([str(labels[i]) for i in keep]))
 
 
-def read_part(path: Path) -> pd.DataFrame:
-    """The rows of one part file (CSV written by :mod:`reports.csv_rows`)."""
+def read_part(path: Path | IO[bytes]) -> pd.DataFrame:
+    """The rows of one part file (CSV written by :mod:`reports.csv_rows`), from its path or its bytes."""
     return pd.read_csv(path, keep_default_na=False, na_values={c: [""] for c in FLOAT_COLUMNS},
                        dtype={**{c: "category" for c in LABEL_COLUMNS}, **{c: np.int64 for c in INT_COLUMNS},
                               **{c: float for c in FLOAT_COLUMNS}})

@@ -20,12 +20,24 @@ on the model its adapter built and on the one its importer read from the robot f
 (:mod:`adapters.native_source`); the rows' ``build`` column says which.
 
 An interrupted run keeps the robots it finished; ``--resume`` computes only the missing
-ones (same settings required) and assembles the same results as an uninterrupted run.
-A robot or engine that fails to build becomes an ``error`` row; the run goes on.
+ones (same settings required) and assembles the same results as an uninterrupted run. A
+kept part is checked first (:func:`reports.parts.kept_part`: written under these settings,
+for this robot, its CSV of the recorded size and checksum); a damaged one is recomputed,
+with a note on stderr. A robot or engine that fails to build becomes an ``error`` row; the
+run goes on.
+
+The output folder (:func:`prepare_out`, before anything is written): ``--out`` must be a
+folder or not exist yet (a file, or a path under a file, is refused); an existing folder that
+holds anything must be a robocheck report folder (its run.json holds the settings of a run),
+so a run never writes into, nor deletes from, a folder of other files; of ``parts/`` only
+the part files are ever deleted. Bad settings (:func:`settings_from`), a run that would not
+fit in memory (:mod:`reports.budget`) and an unusable folder all raise before the first
+write (exit code 2).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import sys
 import time
@@ -40,16 +52,18 @@ from adapters.native_source import BUILD_MODES, NativeSourceUnavailable
 from adapters.registry import REFERENCE, engine_factory, make_engine
 from cases.catalog import bundled_cases, resolve_robot
 from refmodel.errors import RobocheckError
+from refmodel.robot import Robot
 from refmodel.sampling import sample_states
 from reports import tolerances as tp
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot, row_quantities
 from reports.parts import (
+    PART_NAME,
     Part,
     atomic_write,
     clear_parts,
     concatenate_parts,
-    has_part,
-    json_default,
+    finite_json_text,
+    kept_part,
     load_parts,
     write_part,
 )
@@ -59,6 +73,21 @@ from reports.summary import build_summary
 
 class RunSettingsMismatch(RobocheckError, ValueError):
     """--resume on a folder written with other settings."""
+
+
+class OutputFolderError(RobocheckError, ValueError):
+    """An --out that cannot hold a report: a file, under a file, a folder of other files, a
+    damaged run.json (nothing is written)."""
+
+
+#: The seeds a run takes: those of numpy's generators that every tool can repeat (32 bits).
+SEED_MAX = 2**32 - 1
+#: The files of a report folder, by name (the HTML report adds robot-*.html beside them).
+OUTPUT_FILES = ("run.json", "results.csv", "summary.json", "junit.xml", "index.html", "report.css", "report.js")
+#: The keys every run.json holds (an older one may lack later additions such as builds).
+MANIFEST_KEYS = ("robots", "engines", "n_samples", "seed", "quantities", "tol", "rotor_model")
+#: Robot files whose end-effector link --ee-link chooses.
+EE_LINK_SUFFIXES = (".urdf", ".xml", ".mjcf")
 
 
 @dataclass(frozen=True)
@@ -74,9 +103,18 @@ class RunSettings:
     rotor_model: str
     #: the engines' build modes checked: ("built",), ("native",) or both (adapters.native_source)
     builds: tuple[str, ...] = BUILD_MODES
+    #: --ee-link: the end-effector link of every URDF/MJCF robot given as a path (None: the file's default)
+    ee_link: str | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+        out = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+        if out["ee_link"] is None:  # run.json of runs without --ee-link as before
+            del out["ee_link"]
+        return out
+
+    def stamp(self) -> str:
+        """A digest of the settings, recorded in every part (a part of another run is recomputed)."""
+        return hashlib.sha256(json.dumps(self.to_json(), sort_keys=True).encode()).hexdigest()[:16]
 
 
 def default_engines() -> tuple[str, ...]:
@@ -87,35 +125,105 @@ def default_engines() -> tuple[str, ...]:
 
 
 def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples: int, seed: int,
-                  quantities: list[str] | None, tol: float, rotor_model: str, build: str = "both") -> RunSettings:
+                  quantities: list[str] | None, tol: float, rotor_model: str, build: str = "both", *,
+                  ee_link: str | None = None) -> RunSettings:
     """Validate the arguments of a run (bad ones raise before anything is written).
 
+    ``robots``, ``engines``, ``quantities``: None for the defaults (every bundled robot, every
+    available engine, every quantity); an empty list or a name given twice is refused.
     ``build``: "built" (the adapters build each model from robocheck's description),
     "native" (each engine's importer reads the robot file; DH robots through their export)
-    or "both" (the default: every robot is given as a file)."""
+    or "both" (the default: every robot is given as a file). ``ee_link``: the end-effector
+    link of every URDF/MJCF robot given as a path. A run that would not fit in memory is
+    refused (:func:`reports.budget.check_run`)."""
+    from reports.budget import check_run
+
     if n_samples < 1:
         raise RobocheckError(f"--n: must be >= 1, got {n_samples}")
+    if not 0 <= seed <= SEED_MAX:
+        raise RobocheckError(f"--seed: must be an integer from 0 to {SEED_MAX} (2**32 - 1), got {seed}")
     if not (tol > 0 and np.isfinite(tol)):
         raise RobocheckError(f"--tol: must be a positive number, got {tol}")
     if build not in ("built", "native", "both"):
         raise RobocheckError(f"--build: expected 'built', 'native' or 'both', got {build!r}")
     if rotor_model not in ("armature", "full"):
         raise RobocheckError(f"--rotor-model: expected 'armature' or 'full', got {rotor_model!r}")
-    robots = robots or [c.name for c in bundled_cases()]
-    for spec in robots:
-        resolve_robot(spec)  # bad robot files stop the run before any output (exit 2)
-    engines = [e for e in (engines or list(default_engines())) if e != REFERENCE]
+    if robots is None:
+        robots = [c.name for c in bundled_cases()]
+    elif not robots:
+        raise RobocheckError("robots: no robot given")
+    if ee_link is not None and not any(takes_ee_link(r) for r in robots):
+        raise RobocheckError(f"--ee-link: {ee_link!r} applies to URDF and MJCF robots given as paths, and the run "
+                             "has none")
+    loaded = [resolve_run_robot(spec, ee_link) for spec in robots]  # bad robot files: exit 2, nothing written
+    _check_unique_robots(robots, ee_link)
+    if engines is not None and not engines:
+        raise RobocheckError("--engines: no engine given")
+    engines = [e for e in (engines if engines is not None else list(default_engines())) if e != REFERENCE]
+    for i, e in enumerate(engines):
+        if e in engines[:i]:
+            raise RobocheckError(f"--engines: {e!r} given twice")
     if not engines:
         raise RobocheckError("--engines: no engine to compare with the reference "
                              "(pip install 'robocheck[all-engines]' brings five more)")
     for e in engines:
-        engine_factory(e)  # unknown engines / missing packages: exit 2
-    quantities = quantities or list(ALL_QUANTITIES)
-    for q in quantities:
+        engine_factory(e)  # unknown engines / missing packages / not a factory: exit 2
+        if ":" in e:
+            _check_plugin(e, loaded[0], rotor_model)
+    if quantities is not None and not quantities:
+        raise RobocheckError(f"--quantities: empty list (known: {', '.join(ALL_QUANTITIES)})")
+    quantities = quantities if quantities is not None else list(ALL_QUANTITIES)
+    for i, q in enumerate(quantities):
         if q not in ALL_QUANTITIES:
             raise RobocheckError(f"--quantities: unknown quantity {q!r} (known: {', '.join(ALL_QUANTITIES)})")
+        if q in quantities[:i]:
+            raise RobocheckError(f"--quantities: {q!r} given twice")
     builds = BUILD_MODES if build == "both" else (build,)
-    return RunSettings(tuple(robots), tuple(engines), n_samples, seed, tuple(quantities), tol, rotor_model, builds)
+    check_run([(spec, r.n) for spec, r in zip(robots, loaded)], n_samples, quantities, engines,
+              len(builds))
+    return RunSettings(tuple(robots), tuple(engines), n_samples, seed, tuple(quantities), tol, rotor_model, builds,
+                       ee_link)
+
+
+def takes_ee_link(spec: str) -> bool:
+    """Whether --ee-link applies to the robot ``spec``: a URDF or MJCF file given as a path."""
+    return spec not in {c.name for c in bundled_cases()} and Path(spec).suffix.lower() in EE_LINK_SUFFIXES
+
+
+def resolve_run_robot(spec: str, ee_link: str | None = None) -> Robot:
+    """The robot ``spec`` of a run: ``ee_link`` (--ee-link) applies to URDF and MJCF files given
+    as paths; bundled robots keep their own end-effector link, TOML robots have none to choose."""
+    return resolve_robot(spec, ee_link=ee_link) if ee_link is not None and takes_ee_link(spec) else resolve_robot(spec)
+
+
+def _check_unique_robots(robots: list[str], ee_link: str | None) -> None:
+    """Refuse a robot given twice (the same name, or the same file with the same end-effector link)."""
+    cases = {c.name: c for c in bundled_cases()}
+    seen: dict[tuple[str, str | None], str] = {}
+    for spec in robots:
+        if spec in cases:
+            key = (str(cases[spec].path.resolve()), cases[spec].ee_link)
+        else:
+            key = (str(Path(spec).resolve()), ee_link if takes_ee_link(spec) else None)
+        if key in seen:
+            first = seen[key]
+            same = "given twice" if first == spec else f"and {first!r} are the same robot ({key[0]})"
+            raise RobocheckError(f"robots: {spec!r} {same}: give each robot once")
+        seen[key] = spec
+
+
+def _check_plugin(spec: str, robot: Robot, rotor_model: str) -> None:
+    """Build a module:attribute engine once on the run's first robot: what it returns must be an
+    engine (exit 2 before anything is written); a factory that raises is left to the run, where
+    it becomes an error row."""
+    from adapters.registry import NotAnEngine
+
+    try:
+        make_engine(spec, robot, rotor_model, batched=True)
+    except NotAnEngine:
+        raise
+    except Exception:  # an engine failing to build is a result of the run, not bad input
+        pass
 
 
 def _progress(i: int, total: int, label: str, t0: float) -> None:
@@ -150,7 +258,7 @@ def check_one_robot(spec: str, settings: RunSettings, label: str | None = None) 
     """Rows and notes (localisation, engine errors) of one robot; never raises for engine failures.
     ``label``: the rows' robot label (default: :func:`robot_labels` of this robot alone)."""
     label = label or _robot_label(spec)
-    robot = resolve_robot(spec)
+    robot = resolve_run_robot(spec, settings.ee_link)
     states = sample_states(robot, settings.n_samples, settings.seed)
     engines: dict[str, Any] = {}
     extra_rows: list[dict[str, Any]] = []
@@ -203,9 +311,9 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     from reports.allocator import keep_freed_memory
 
     keep_freed_memory()  # the batched reference's temporaries are reused, not page-faulted (docs/performance.md)
-    _start_or_resume(out, settings, resume)
+    keep = prepare_out(out, settings, resume)
     t0 = time.perf_counter()
-    fresh = _check_robots(out, settings, resume, t0)
+    fresh = _check_robots(out, settings, keep, t0)
     props = None
     if properties:
         from reports.property_suite import run_suite
@@ -214,36 +322,103 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props, parts=fresh)
 
 
-def _start_or_resume(out: Path, settings: RunSettings, resume: bool) -> None:
-    """Prepare ``out``: with ``resume`` and a run.json there, check that it holds these settings
-    (the parts are kept); otherwise delete the parts and write run.json."""
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "parts").mkdir(exist_ok=True)
-    manifest = out / "run.json"
-    if resume and manifest.exists():
-        old = json.loads(manifest.read_text())
-        if old != settings.to_json():
-            raise RunSettingsMismatch(f"{manifest}: settings: --resume needs the same settings as the "
-                                      f"interrupted run ({old}), got {settings.to_json()}")
+def prepare_out(out: Path, settings: RunSettings, resume: bool) -> bool:
+    """Check that ``out`` can hold this run's report (see the module docstring) and prepare it:
+    with ``resume`` and a run.json of these settings, keep its parts (returns True); otherwise
+    delete the part files and write run.json (returns False). Raises :class:`OutputFolderError`
+    or :class:`RunSettingsMismatch` before writing anything."""
+    if not str(out).strip():
+        raise OutputFolderError("--out: empty path")
+    if out.exists() or out.is_symlink():
+        if not out.is_dir():
+            raise OutputFolderError(f"{out}: --out: exists and is not a folder (a report is never written over a file)")
     else:
-        clear_parts(out)
-        atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
+        blocker = next((p for p in out.parents if p.exists() and not p.is_dir()), None)
+        if blocker is not None:
+            raise OutputFolderError(f"{out}: --out: {blocker} is a file, not a folder")
+    manifest = out / "run.json"
+    old = _read_manifest(out) if out.is_dir() else None
+    for name in OUTPUT_FILES:
+        if (out / name).exists() and not (out / name).is_file():
+            raise OutputFolderError(f"{out / name}: exists and is not a file: a run cannot write it (move it away)")
+    if (out / "parts").exists() and not (out / "parts").is_dir():
+        raise OutputFolderError(f"{out / 'parts'}: exists and is not a folder: a run keeps its parts there "
+                                "(move it away)")
+    if (out / "parts").is_dir():
+        for f in sorted((out / "parts").iterdir()):
+            if PART_NAME.fullmatch(f.name) and not f.is_file():
+                raise OutputFolderError(f"{f}: exists and is not a file: a run cannot write its part there "
+                                        "(move it away)")
+    keep = resume and old is not None
+    if keep and old != settings.to_json():
+        raise RunSettingsMismatch(f"{manifest}: settings: --resume needs the same settings as the "
+                                  f"interrupted run ({old}), got {settings.to_json()}")
+    try:
+        (out / "parts").mkdir(parents=True, exist_ok=True)
+        if not keep:
+            clear_parts(out)
+            atomic_write(manifest, lambda p: p.write_text(json.dumps(settings.to_json(), indent=2)))
+    except OSError as e:
+        raise OutputFolderError(f"{out}: --out: cannot write the report there: {e.strerror or e}") from e
+    return keep
 
 
-def _check_robots(out: Path, settings: RunSettings, resume: bool, t0: float) -> dict[int, Part]:
-    """Check the robots one at a time, each written as its part (with ``resume``, a robot whose
-    part is there is kept); returns the parts computed here, so that they are not read back."""
+def _read_manifest(out: Path) -> dict[str, Any] | None:
+    """The settings in ``out/run.json``; None for a folder without one that holds nothing (or
+    only an empty parts/). A folder of other files, or a run.json that holds no run's
+    settings, is an :class:`OutputFolderError`: such a folder is not a report's."""
+    manifest = out / "run.json"
+    if not (manifest.exists() or manifest.is_symlink()):
+        others = [p.name for p in out.iterdir() if not (p.name == "parts" and p.is_dir() and not any(p.iterdir()))]
+        parts = out / "parts"
+        if any((out / name).exists() for name in OUTPUT_FILES) or (
+                parts.is_dir() and any(PART_NAME.fullmatch(f.name) for f in parts.iterdir())):
+            raise OutputFolderError(f"{manifest}: missing: the folder looks like a report, but the settings of its "
+                                    "run are unknown, so its parts can be neither kept nor replaced safely: delete "
+                                    "the folder or give another --out")
+        if others:
+            shown = ", ".join(sorted(others)[:3]) + (" ..." if len(others) > 3 else "")
+            raise OutputFolderError(f"{out}: --out: the folder holds other files ({shown}) and no run.json: it is "
+                                    "not a robocheck report folder (give a new or empty folder)")
+        return None
+    why = "not the settings of a robocheck run: --out another folder, or delete this one"
+    if not manifest.is_file():
+        raise OutputFolderError(f"{manifest}: not a file: {why}")
+    try:
+        data = json.loads(manifest.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        raise OutputFolderError(f"{manifest}: not UTF-8 text: {why}") from None
+    except json.JSONDecodeError as e:
+        raise OutputFolderError(f"{manifest}: not valid JSON ({e.msg}, line {e.lineno}): {why}") from None
+    except OSError as e:
+        raise OutputFolderError(f"{manifest}: cannot be read ({e.strerror or e}): {why}") from None
+    if not isinstance(data, dict) or not all(k in data for k in MANIFEST_KEYS):
+        missing = [k for k in MANIFEST_KEYS if not isinstance(data, dict) or k not in data]
+        raise OutputFolderError(f"{manifest}: no {', '.join(missing)}: {why}")
+    return data
+
+
+def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float) -> dict[int, Part]:
+    """Check the robots one at a time, each written as its part; with ``keep`` (a resumed run),
+    a robot whose part is there and intact (:func:`reports.parts.kept_part`) is kept, a damaged
+    one recomputed. Returns every part in memory (computed or kept), so that none is read twice."""
     total = len(settings.robots)
-    fresh: dict[int, Part] = {}
+    parts: dict[int, Part] = {}
+    stamp = settings.stamp()
     for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots))):
-        if resume and has_part(out, i):
-            _progress(i + 1, total, f"{label} (kept)", t0)
-            continue
+        if keep:
+            part, problem = kept_part(out, i, stamp, label)
+            if part is not None:
+                parts[i] = part
+                _progress(i + 1, total, f"{label} (kept)", t0)
+                continue
+            if problem:
+                print(f"robocheck: note: {problem}: recomputed", file=sys.stderr)
         _progress(i, total, label, t0)
         rows, notes = _check_or_error_row(spec, settings, label)
-        fresh[i] = write_part(out, i, rows, notes)
+        parts[i] = write_part(out, i, rows, notes, stamp)
     _progress(total, total, "done", t0)
-    return fresh
+    return parts
 
 
 def _check_or_error_row(spec: str, settings: RunSettings, label: str) -> tuple[pd.DataFrame, dict[str, Any]]:
@@ -271,7 +446,7 @@ def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = 
     df, notes = load_parts(out, n_robots, parts)
     summary = build_summary(settings.to_json(), df, notes, duration=duration, properties=properties)
     atomic_write(out / "results.csv", lambda p: concatenate_parts(out, n_robots, p))
-    atomic_write(out / "summary.json", lambda p: p.write_text(json.dumps(summary, indent=2, default=json_default)))
+    atomic_write(out / "summary.json", lambda p: p.write_text(finite_json_text(summary)))
     from reports.junit import junit_xml
 
     atomic_write(out / "junit.xml", lambda p: p.write_text(junit_xml(summary), encoding="utf-8"))

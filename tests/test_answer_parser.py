@@ -130,8 +130,12 @@ def test_definitions_are_ordered_and_may_not_shadow():
     ns = Namespace(n=2, parameters=("a2",))
     defs = parse_definitions({"k": "a2 s2", "k2": "k^2"}, ns)
     assert list(defs) == ["k", "k2"] and "k2" in ns.derived
-    with pytest.raises(ParseError, match="unknown name 'later'"):
+    with pytest.raises(ParseError, match="early: 'later' is this definition or a later one"):
         parse_definitions({"early": "later", "later": "1"}, Namespace(n=2, parameters=("a2",)))
+    with pytest.raises(ParseError, match=r"'k' is this definition or a later one.*no cycles"):
+        parse_definitions({"k": "k + 1"}, Namespace(n=2, parameters=("a2",)))
+    with pytest.raises(ParseError, match="is longer than 40 characters"):
+        parse_definitions({"k" * 41: "1"}, Namespace(n=2, parameters=("a2",)))
     with pytest.raises(ParseError, match="shadow"):
         parse_definitions({"a2": "1"}, Namespace(n=2, parameters=("a2",)))
     with pytest.raises(ParseError, match="clashes"):
@@ -183,6 +187,8 @@ def test_definitions_are_ordered_and_may_not_shadow():
         ("(a1", "expected ')'"),
         ("a1 <= a2", "belongs in conditions"),
         ("1.5.3", "malformed number"),
+        ("x" * 19_000, "unknown name 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx... (19000 characters)'"),
+        ("q1!", "'!' is not an operator"),
     ],
 )
 def test_malformed_and_hostile_expressions_are_refused(text, needle):
@@ -246,7 +252,8 @@ def _generated(tmp: Path) -> dict[str, tuple[Path, str, str]]:
         "dynamics_deluca_2r", "answer.B[1,1]: nesting deeper than 50 levels")
     put("deep_toml_arrays", head + b"B = " + b"[" * 100_000 + b"]" * 100_000 + b"\n",
         "dynamics_deluca_2r", "file: not valid TOML: nested too deeply")
-    put("huge_file", head + b"# " + b"x" * 300_000 + b"\n", "dynamics_deluca_2r", "bytes, larger than the limit")
+    put("huge_file", head + b"# " + b"x" * 300_000 + b"\n", "dynamics_deluca_2r",
+        "is more than an answer file may have")
     put("binary", b"\x89PNG\r\n\x1a\n\xff\xfe\x00\x00garbage", "dynamics_deluca_2r", "file: not UTF-8 text")
     rows = ", ".join(["[" + ", ".join(['"1"'] * 100) + "]"] * 100)
     put("huge_matrix", head + f"B = [{rows}]\n".encode(), "dynamics_deluca_2r", "matrix larger than 12 x 12")

@@ -130,3 +130,93 @@ def test_bad_urdf_exits_2_from_the_cli(tmp_path):
     assert r.returncode == 2
     assert "broken.urdf" in r.stderr and "joint[j]" in r.stderr
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+ENGINES = '''
+import numpy as np
+from adapters.refmodel_ import RefmodelEngine
+
+class InfGravity(RefmodelEngine):
+    """The reference with g(q) of +inf and NaN entries."""
+    def gravity(self, q):
+        g = np.array(super().gravity(q), dtype=float)
+        g[0], g[-1] = np.inf, np.nan
+        return g
+
+class Crashes(RefmodelEngine):
+    def mass_matrix(self, q):
+        raise KeyError("joint_7")
+
+def failing(robot):
+    raise RuntimeError("no licence server")
+'''
+
+
+def _with_engines(tmp_path: Path) -> dict[str, str]:
+    (tmp_path / "cli_engines.py").write_text(ENGINES)
+    return {"PYTHONPATH": f"{tmp_path}:{ROOT}"}
+
+
+def robocheck_env(*args: str, env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    import os
+
+    return subprocess.run([sys.executable, "-m", "reports.cli", *args], capture_output=True, text=True, cwd=ROOT,
+                          timeout=300, env={**os.environ, **env})
+
+
+def test_eval_writes_non_finite_values_as_null_with_the_reason(tmp_path):
+    r = robocheck_env("eval", "planar_3r", "--engine", "cli_engines:InfGravity", "--q", "0.1,0.2,0.3",
+                      "--quantities", "g,fk", env=_with_engines(tmp_path))
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout, parse_constant=lambda c: pytest.fail(f"{c} in the JSON"))
+    assert out["g"][0] is None and out["g"][2] is None and isinstance(out["g"][1], float)
+    assert out["non_finite"] == {"g": "2 of 3 entries not finite (NaN, +inf; JSON has no such numbers): written as "
+                                      "null at [[0], [2]]"}
+    assert "fk" not in out["non_finite"]
+
+
+@pytest.mark.parametrize(("engine", "needle"), [
+    ("cli_engines:Crashes", "robocheck: error: engine 'cli_engines:Crashes': M (mass_matrix) failed: KeyError: "
+                            "'joint_7'"),
+    ("cli_engines:failing", "robocheck: error: engine 'cli_engines:failing': building it for planar_3r failed: "
+                            "RuntimeError: no licence server"),
+])
+def test_an_engine_failing_in_eval_exits_1_with_one_line_as_the_error_row_of_run(tmp_path, engine, needle):
+    r = robocheck_env("eval", "planar_3r", "--engine", engine, "--q", "0,0,0", "--quantities", "fk,M",
+                      env=_with_engines(tmp_path))
+    assert r.returncode == 1 and r.stderr.strip() == needle, r.stderr
+    assert r.stdout == ""
+
+
+def test_eval_ee_link_chooses_the_end_effector(tmp_path):
+    from cases.catalog import bundled_cases
+
+    ur5 = next(c for c in bundled_cases() if c.name == "ur5")
+    r = robocheck("eval", str(ur5.path), "--ee-link", "wrist_2_link", "--q", "0,0,0,0,0", "--quantities", "fk")
+    assert r.returncode == 0, r.stderr
+    robot = resolve_robot(str(ur5.path), ee_link="wrist_2_link")
+    assert json.loads(r.stdout)["n"] == robot.n == 5
+    np.testing.assert_allclose(json.loads(r.stdout)["fk"], fk(robot, np.zeros(5)), atol=1e-15)
+    assert "end-effector link: 'wrist_2_link'" in r.stderr
+
+
+def test_engine_factory_checks():
+    """What adapters.registry takes as an engine factory (module docstring)."""
+    from adapters.registry import NotAnEngine, check_engine, check_factory
+
+    check_factory("m:f", lambda robot: None)
+    check_factory("m:f", lambda robot, rotor_model="full": None, ("rotor_model",))
+    check_factory("m:f", dict)  # no signature: the call tells
+    with pytest.raises(NotAnEngine, match="is a int, not an engine class"):
+        check_factory("m:f", 3)
+    with pytest.raises(NotAnEngine, match=r"cannot be called as f\(robot, rotor_model=...\)"):
+        check_factory("m:f", lambda robot: None, ("rotor_model",))
+    with pytest.raises(NotAnEngine, match=r"cannot be called as f\(robot\)"):
+        check_factory("m:f", lambda: None)
+    with pytest.raises(NotAnEngine, match="returned a list, not an engine"):
+        check_engine("m:f", [])
+
+    class OnlyFk:
+        def fk(self, q: object) -> None: ...
+
+    check_engine("m:f", OnlyFk())  # the other quantities are "not available"

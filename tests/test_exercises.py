@@ -12,9 +12,11 @@ refmodel.symbolic.deluca_2r.
 
 from __future__ import annotations
 
+import itertools
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -23,12 +25,15 @@ import sympy as sp
 
 from cases.catalog import resolve_robot
 from cases.exercises.answer_files import load_answer
+from cases.exercises.budget import AnswerBudget, expanded_size, space_sizes
 from cases.exercises.checking import check_answer, format_result
+from cases.exercises.evaluation import to_sympy
 from cases.exercises.hints import factor_hint, matrix_hint
+from cases.exercises.hints import show as hints_show
 from cases.exercises.loading import ANSWERS_DIR, EXERCISES_DIR, ExerciseError, exercise_names, load_exercise
-from cases.exercises.parser import AnswerError
+from cases.exercises.parser import AnswerError, Namespace, parse_expression
 from cases.exercises.reference import Reference
-from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, SYMBOLIC, WRONG
+from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, NUMERIC, SYMBOLIC, WRONG
 from cases.exercises.trig_canonical import canonical, is_zero, simplify_is_zero
 from refmodel import coriolis, jacobians, kinematics, lagrange
 from refmodel import symbolic as rs
@@ -410,3 +415,139 @@ def test_cli_list_show_and_derive():
     assert r.returncode == 2 and "6 joints" in r.stderr and len(r.stderr.strip().splitlines()) == 1
     r = robocheck("exercise", "derive", "no_such_robot", "--quantity", "B")
     assert r.returncode == 2 and "no_such_robot" in r.stderr
+
+
+# --------------------------------------------------------------------------- the budget of one answer
+
+
+def _expanded_answer(tmp_path: Path, exercise: str) -> Path:
+    """An answer with every entry the reference's own closed form written out in full
+    (expanded, in the physical parameters): as long as a correct answer gets."""
+    ex = load_exercise(exercise)
+    ref = Reference(ex)
+    qs = list(ref.q)
+    lines = [f'exercise = "{exercise}"', "[answer]"]
+    for spec in ex.entries:
+        M = sp.Matrix(ref.dh_rows()) if spec.kind == "dh_table" else ref.matrix(spec)
+        rows = [[hints_show(sp.expand(ref.reduced(M[i, j])), qs).replace("**", "^") for j in range(M.cols)]
+                for i in range(M.rows)]
+        lines.append(f"{spec.key} = " + json.dumps(rows[0][0] if M.shape == (1, 1) else rows))
+    p = tmp_path / f"{exercise}.expanded.toml"
+    p.write_text("\n".join(lines) + "\n")
+    return p
+
+
+@pytest.mark.parametrize("exercise", ["stanford_m11", "dynamics_deluca_2r", "dh_fk_anthropomorphic"])
+def test_long_correct_answers_are_decided_symbolically(tmp_path, exercise):
+    """The full m_11 of the Stanford arm (137 terms), B, C, g of the 2R arm in the physical
+    parameters, the whole T_3^0: far within the budget, decided symbolically."""
+    p = _expanded_answer(tmp_path, exercise)
+    res = check_answer(load_answer(p, load_exercise(exercise)))
+    assert res.ok, format_result(res)
+    assert all(e.method == SYMBOLIC for e in res.entries), format_result(res)
+    assert not any("budget" in f.message for e in res.entries for f in e.findings)
+
+
+def test_expressions_over_the_budget_get_a_numeric_verdict(tmp_path):
+    """Issue 15's expression within every parser limit (a degree-10 power of a 10-term sum,
+    92,378 terms), five times: each is checked at the samples, with a note, not expanded."""
+    bomb = "(q1 + q2 + qd1 + qd2 + l1 + l2 + d1 + d2 + m1 + m2)^10"
+    body = f'[answer]\nB = [["{bomb}", "{bomb}"], ["{bomb}", "{bomb}"]]\nC = [["{bomb}", "0"], ["0", "0"]]\n'
+    res = check_answer(load_answer(_answer(tmp_path, "dynamics_deluca_2r", body), load_exercise("dynamics_deluca_2r")))
+    B = res.entry("B")
+    assert B.verdict == WRONG and B.method == NUMERIC
+    assert all("about 9.24e+04 terms when expanded, over the symbolic budget of 5000 per item" in f.message
+               and f.counterexample for f in B.findings)
+    # a right answer in a form too long to expand is right, numerically
+    big = "(a1 + 2 a2 c2) (cos(2 q1)^2 + sin(2 q1)^2)^12"
+    body = f'[answer]\nB = [["{big}", "a3 + a2 c2"], ["a3 + a2 c2", "a3"]]\n'
+    e = check_answer(load_answer(_answer(tmp_path, "dynamics_deluca_2r", body),
+                                 load_exercise("dynamics_deluca_2r"))).entry("B")
+    assert e.verdict == CORRECT and e.method == NUMERIC
+    assert "over the symbolic budget" in e.findings[0].message and e.findings[1].method == SYMBOLIC
+
+
+def test_the_answer_budget_in_terms_and_in_cpu_time():
+    name = "dynamics_deluca_2r"
+    answer = load_answer(ANSWERS_DIR / f"{name}.toml", load_exercise(name))
+    # terms: the first items are decided, then the rest is numeric, with a note
+    res = check_answer(answer, budget=AnswerBudget(terms=12))
+    methods = [f.method for f in res.entry("B").findings]
+    assert methods[0] == SYMBOLIC and methods[-1] == NUMERIC and res.ok
+    assert "the answer's symbolic budget of 12 expanded terms is spent" in res.entry("g").findings[-1].message
+    # CPU time: none left, nothing symbolic, the verdicts stand
+    res = check_answer(answer, budget=AnswerBudget(seconds=0.0))
+    assert res.ok and all(e.method == NUMERIC for e in res.entries)
+    assert "symbolic budget of 0 s of CPU is spent" in res.entry("C").findings[0].message
+    # a step that outlasts the budget is interrupted (SIGPROF), the default returned
+    b = AnswerBudget(seconds=0.2)
+    t0 = time.process_time()
+    assert b.run(lambda: sum(i * i for i in itertools.count()), "stopped") == "stopped"
+    assert b.exhausted and 0.2 <= time.process_time() - t0 < 5.0
+    assert b.run(lambda: "ran", "skipped") == "skipped"
+
+
+@pytest.mark.parametrize("name", ["dh_fk_anthropomorphic", "deluca_q4", "deluca_q1"])
+def test_every_entry_kind_has_a_numeric_path(name):
+    """With no symbolic budget per item, matrices, DH tables and factorisations are checked
+    at the samples (still correct); a 'vanish' condition cannot be solved, and says so."""
+    res = check_answer(load_answer(ANSWERS_DIR / f"{name}.toml", load_exercise(name)),
+                       budget=AnswerBudget(item_terms=0))
+    for e in res.entries:
+        if e.kind in ("matrix", "dh_table", "factorisation"):
+            assert e.verdict == CORRECT and e.method == NUMERIC, format_result(res)
+            assert all("over the symbolic budget of 0 per item" in f.message for f in e.findings)
+        elif e.kind == "condition":
+            assert e.verdict == WRONG and "the equations are too large to solve" in e.findings[0].message
+
+
+@pytest.mark.parametrize(
+    ("text", "actual"),
+    [("(a1 + a2 + a3)^3", 10), ("cos(12 q1)", 7), ("sin(6 q1 + 6 q2)", 24), ("c12 s12", 4),
+     ("1/(a1 + a2) + 1/(a3 + q1)", 8), ("(q1/(a1 + 1))^2 (q2/(a2 + 2))^2", 10), ("sqrt(a1 + a2 + a3)^3", 3),
+     ("(a1 + a2)^(5/2)", 3), ("abs(a1 + a2)^2", 3), ("sqrt((a1 + a2 + a3)^4)", 6)],
+)
+def test_size_estimates_bound_the_expansion(text, actual):
+    """expanded_size().cost bounds the terms SymPy produces (numerator and denominator over a
+    common denominator, sin/cos of multiples expanded): ``actual`` counted by hand here and
+    by SymPy below."""
+    ns = Namespace(n=2, parameters=("a1", "a2", "a3"))
+    p = parse_expression(text, ns)
+    qs = sp.symbols("q1:3", real=True)
+    table = {str(s): s for s in (*qs, *sp.symbols("qd1:3 a1:4", real=True))}
+    e = sp.together(sp.expand_trig(to_sympy(p.node, table)))
+    num, den = sp.fraction(e)
+    n_den = len(sp.Add.make_args(sp.expand(den)))
+    counted = len(sp.Add.make_args(sp.expand(num))) + (n_den if n_den > 1 else 0)
+    assert counted == actual
+    assert expanded_size(p.node, {}).cost >= actual
+
+
+def test_a_coefficient_counts_as_its_definition():
+    ex = load_exercise("dynamics_deluca_2r")
+    p = parse_expression("a1^2", ex.all_names())
+    sizes = space_sizes(ex.model.coefficients, {})
+    assert expanded_size(p.node, sizes.coefficients).cost == 1
+    assert expanded_size(p.node, sizes.physical).cost == 15  # a1 has 5 terms: C(6, 2) monomials
+
+
+def test_more_ik_solutions_than_asked_are_checked(tmp_path):
+    """13 solutions (more than the 12 of a matrix) are checked and reported, not refused."""
+    sol = '["atan2(r23, r13)", "atan2(sqrt(r13^2 + r23^2), r33)", "atan2(r32, -r31)"]'
+    body = "[answer]\nsolutions = [" + ", ".join([sol] * 13) + "]\n"
+    res = check_answer(load_answer(_answer(tmp_path, "ik_spherical_wrist", body), load_exercise("ik_spherical_wrist")))
+    e = res.entry("solutions")
+    assert e.verdict == WRONG and "13 solutions given, 2 expected" in e.notes
+
+
+def test_a_relative_robot_path_is_relative_to_the_exercise(tmp_path):
+    from cases.catalog import bundled_cases
+
+    wrist = next(c for c in bundled_cases() if c.name == "spherical_wrist")
+    folder = tmp_path / "course"
+    folder.mkdir()
+    (folder / f"wrist{wrist.path.suffix}").write_bytes(wrist.path.read_bytes())
+    text = (EXERCISES_DIR / "ik_spherical_wrist.toml").read_text()
+    (folder / "ik.toml").write_text(text.replace('robot = "spherical_wrist"', f'robot = "wrist{wrist.path.suffix}"'))
+    ex = load_exercise(str(folder / "ik.toml"))  # found next to the exercise, whatever the working directory
+    assert check_answer(load_answer(ANSWERS_DIR / "ik_spherical_wrist.toml", ex)).ok

@@ -14,7 +14,9 @@ bugs (tests/faulty_engine.py):
   quantities can see it (a tensor in the wrong axes, a missing parallel-axis term, a COM
   at the body origin, an off-by-one link, a dropped armature, a flipped axis, a prismatic
   joint turned revolute, a flipped gravity sign). Only the cross-check against the
-  reference finds those (tests/test_detection.py). Two building bugs do show: dropped
+  reference finds those (tests/test_detection.py). So can output bugs that keep every
+  identity: a joint offset applied to every quantity, U from another datum, C changed by a
+  skew K with K qd = 0 (a valid factorisation, not Christoffel's). Two building bugs do show: dropped
   viscous friction (the equation of motion uses the described F_v) and gravity along the
   wrong axis (gravity is no longer vertical, so a rotation about z_0 changes g).
 
@@ -77,11 +79,24 @@ CAUGHT: dict[str, tuple[str, ...]] = {
     "friction_missing": ("tau_B_qdd_C_qd_g", "energy_balance"),  # F_v of the description not applied
     "gravity_axis": ("base_rotation_invariance",),  # g0 not vertical any more: rotation about z_0 changes g
     "prismatic_motion_scaled": ("J_is_dFK_dq",),  # fk moves the slider 3 q, J along the unit axis
+    "joints_clamped": ("J_is_dFK_dq", "g_is_dU_dq"),  # beyond the clamp fk and U are flat, J and g are not
+    "float32_engine": ("J_is_dFK_dq", "tau_B_qdd_C_qd_g"),  # identities hold to ~1e-7, tolerances are tighter
+    "jacobian_flange": ("J_is_dFK_dq", "static_torque_JT_gamma"),  # J of the flange, fk and statics of the tool
+    "jacobian_local_frame": ("J_is_dFK_dq", "static_torque_JT_gamma"),  # J in the end-effector axes
+    "quaternion_reordered": ("J_is_dFK_dq",),  # the rotation of fk no longer integrates omega
+    "coriolis_cross_terms_dropped": ("Bdot_minus_2C_skew", "energy_balance"),  # C and C qd both wrong
+    "kinetic_energy_without_armature": ("T_half_qd_B_qd",),  # T misses 1/2 k_r^2 I_m qd^2 that B has
+    "coriolis_nonskew_change": ("Bdot_minus_2C_skew",),  # C + a b^T, b orthogonal to qd: C qd agrees
 }
 
 #: building bugs that leave a self-consistent engine (found only by the cross-check)
 SELF_CONSISTENT = ("inertia_wrong_frame", "missing_parallel_axis", "com_at_body_origin", "gravity_sign",
-                   "armature_missing", "joint_axis_flipped", "prismatic_as_revolute", "off_by_one_link")
+                   "armature_missing", "joint_axis_flipped", "prismatic_as_revolute", "off_by_one_link",
+                   "link_mass_1e6", "rotor_mass_dropped", "gear_ratio_not_squared", "mdh_read_as_dh",
+                   "tool_transform_missing", "products_of_inertia_sign",
+                   # output bugs that keep every identity: all quantities at a shifted q; U + a constant;
+                   # C + K with K skew and K qd = 0 (another valid factorisation)
+                   "joint_offset_dropped", "potential_energy_datum", "coriolis_skew_change")
 
 MAX_JOINTS = 3
 

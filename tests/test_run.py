@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -63,21 +65,87 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, needle):
     assert not out.exists()
 
 
+def _interrupted_copy(full, dest, done: int) -> None:
+    """``dest``: the folder of the run in ``full`` as a kill after its first ``done`` robots leaves
+    it (run.json and those parts, no result files)."""
+    import shutil
+
+    (dest / "parts").mkdir(parents=True)
+    shutil.copy2(full / "run.json", dest / "run.json")
+    for i in range(done):
+        for suffix in (".csv", ".json"):
+            shutil.copy2(full / "parts" / f"{i:03d}{suffix}", dest / "parts" / f"{i:03d}{suffix}")
+
+
 def test_resume_after_interruption_gives_the_same_results(tmp_path):
     settings = settings_from(["planar_2r", "scara", "deluca_2r"], None, 15, 7, None, 1e-8, "armature")
     full = tmp_path / "full"
     run(settings, full, html=False)
-    # an interrupted run: only the first robot's part was written before the kill
     part = tmp_path / "part"
-    run(settings_from(["planar_2r"], None, 15, 7, None, 1e-8, "armature"), part, html=False)
-    (part / "run.json").write_text(json.dumps(settings.to_json()))
-    for f in ("results.csv", "summary.json", "junit.xml"):
-        (part / f).unlink()
+    _interrupted_copy(full, part, 1)  # only the first robot's part was written before the kill
     kept = (part / "parts" / "000.csv").stat().st_mtime_ns
     run(settings, part, resume=True, html=False)
     assert (part / "parts" / "000.csv").stat().st_mtime_ns == kept  # not recomputed
-    a, b = pd.read_csv(full / "results.csv"), pd.read_csv(part / "results.csv")
-    pd.testing.assert_frame_equal(a, b)
+    assert (full / "results.csv").read_bytes() == (part / "results.csv").read_bytes()
+
+
+def _damage_truncate(parts):
+    data = (parts / "001.csv").read_bytes()
+    (parts / "001.csv").write_bytes(data[: len(data) // 2])
+
+
+def _damage_garbage_csv(parts):
+    (parts / "001.csv").write_bytes(b"robot,engine\nnot,a part\n")
+
+
+def _damage_same_size(parts):  # one digit changed: same size, another checksum
+    data = bytearray((parts / "001.csv").read_bytes())
+    k = data.index(b"e-")
+    data[k - 1] = ord("7") if data[k - 1] != ord("7") else ord("3")
+    (parts / "001.csv").write_bytes(bytes(data))
+
+
+def _damage_notes(parts):
+    (parts / "001.json").write_text("{ not json")
+
+
+def _damage_swapped(parts):  # robot 1's files hold robot 2's part
+    for suffix in (".csv", ".json"):
+        (parts / f"001{suffix}").write_bytes((parts / f"002{suffix}").read_bytes())
+
+
+def _damage_other_settings(parts):  # a part of the same robot from a run with another seed
+    other = parts.parent.parent / "other"
+    run(settings_from(["planar_2r", "scara", "deluca_2r"], ["pinocchio"], 6, 99, None, 1e-8, "armature", "built"),
+        other, html=False)
+    for suffix in (".csv", ".json"):
+        (parts / f"001{suffix}").write_bytes((other / "parts" / f"001{suffix}").read_bytes())
+
+
+def _damage_no_record(parts):  # a part written without the integrity record (an older robocheck)
+    notes = json.loads((parts / "001.json").read_text())
+    del notes["part"]
+    (parts / "001.json").write_text(json.dumps(notes))
+
+
+@pytest.mark.parametrize("damage", [_damage_truncate, _damage_garbage_csv, _damage_same_size, _damage_notes,
+                                    _damage_swapped, _damage_other_settings, _damage_no_record],
+                         ids=lambda f: f.__name__[8:])
+def test_resume_recomputes_a_damaged_part_and_gives_the_uninterrupted_results(tmp_path, damage, capsys):
+    """A resumed run keeps only intact parts of this run's robots: a truncated, corrupt, swapped
+    or foreign part is recomputed (with a note naming it), never assembled into a wrong table."""
+    settings = settings_from(["planar_2r", "scara", "deluca_2r"], ["pinocchio"], 6, 3, None, 1e-8, "armature",
+                             "built")
+    full = tmp_path / "full"
+    run(settings, full, html=False)
+    out = tmp_path / "resumed"
+    _interrupted_copy(full, out, 3)
+    damage(out / "parts")
+    capsys.readouterr()
+    run(settings, out, resume=True, html=False)
+    assert f"{out / 'parts'}/001." in capsys.readouterr().err
+    assert (full / "results.csv").read_bytes() == (out / "results.csv").read_bytes()
+    assert (full / "parts" / "001.csv").read_bytes() == (out / "parts" / "001.csv").read_bytes()
 
 
 def test_resume_with_other_settings_is_refused(tmp_path):
@@ -112,17 +180,17 @@ def test_killed_run_resumed_equals_uninterrupted_run(tmp_path):
 
 
 def test_robots_with_the_same_file_name_keep_their_own_rows(tmp_path):
-    """Two files named arm.toml in different folders (and one bundled robot given twice) are
-    four robots of the run, not two: labels arm, arm-2, planar_2r, planar_2r-2."""
+    """Two files named arm.toml in different folders and a third one named like a bundled robot
+    are three robots of the run, not two: labels arm, arm-2, planar_2r, planar_2r-2."""
     from cases.catalog import bundled_cases
 
     source = next(c for c in bundled_cases() if c.name == "planar_3r").path
-    a, b = tmp_path / "a" / "arm.toml", tmp_path / "b" / "arm.toml"
-    for f in (a, b):
+    a, b, c = tmp_path / "a" / "arm.toml", tmp_path / "b" / "arm.toml", tmp_path / "c" / "planar_2r.toml"
+    for f in (a, b, c):
         f.parent.mkdir()
         f.write_text(Path(source).read_text())
     out = tmp_path / "rep"
-    summary = run(settings_from([str(a), str(b), "planar_2r", "planar_2r"], ["pinocchio"], 5, 0, None, 1e-8,
+    summary = run(settings_from([str(a), str(b), "planar_2r", str(c)], ["pinocchio"], 5, 0, None, 1e-8,
                                 "armature"), out)
     df = pd.read_csv(out / "results.csv")
     assert list(dict.fromkeys(df.robot)) == ["arm", "arm-2", "planar_2r", "planar_2r-2"]
@@ -162,3 +230,184 @@ def test_engine_traits_name_what_an_engine_derives_for_any_factory():
         "derived": [], "rotor_models": ["armature"], "class": "layout_engines.plain_factory"}
     gone = engine_traits("no_such_module_here:Engine")
     assert gone["class"] is None and "no_such_module_here" in gone["error"]
+
+
+PLUGINS = '''
+import numpy as np
+from adapters.refmodel_ import RefmodelEngine
+
+class NanMass(RefmodelEngine):
+    """The reference with B(q) all NaN."""
+    def mass_matrix(self, q):
+        return np.full(np.shape(super().mass_matrix(q)), np.nan)
+
+def not_an_engine(robot):
+    return {"robot": robot.name}
+
+def failing(robot):
+    raise RuntimeError("no licence server")
+'''
+
+
+@pytest.fixture
+def plugins(tmp_path, monkeypatch):
+    """A module ``run_plugins`` of engines for the tests (NanMass, not_an_engine, failing)."""
+    import sys
+
+    (tmp_path / "run_plugins.py").write_text(PLUGINS)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    yield "run_plugins"
+    sys.modules.pop("run_plugins", None)
+
+
+def test_summary_json_writes_non_finite_values_as_null_with_the_reason(tmp_path, plugins):
+    """An engine returning NaN gives infinite errors: summary.json (strict JSON, no NaN or
+    Infinity) has null there, and non_finite names each such value."""
+    out = tmp_path / "rep"
+    summary = run(settings_from(["planar_2r"], [f"{plugins}:NanMass"], 3, 0, ["M"], 1e-8, "armature", "built"), out,
+                  html=False)
+    cell = next(c for c in summary["cells"] if c["engine"] == f"{plugins}:NanMass" and c["quantity"] == "M")
+    assert cell["worst_rel_err"] == float("inf") and cell["verdict"] == "discrepancy"
+    text = (out / "summary.json").read_text()
+    written = json.loads(text, parse_constant=lambda c: pytest.fail(f"{c} in summary.json"))
+    k = summary["cells"].index(cell)
+    assert written["cells"][k]["worst_rel_err"] is None
+    assert written["non_finite"][f"cells[{k}].worst_rel_err"].startswith("inf (not a JSON number")
+    def refuse(constant: str) -> None:
+        pytest.fail(f"{constant} in a part's notes")
+
+    for part in (out / "parts").glob("*.json"):
+        json.loads(part.read_text(), parse_constant=refuse)
+
+
+def test_a_plugin_that_returns_no_engine_is_refused_before_anything_is_written(tmp_path, plugins):
+    from adapters.registry import NotAnEngine
+
+    with pytest.raises(NotAnEngine, match=r"'run_plugins:not_an_engine' returned a dict, not an engine"):
+        settings_from(["planar_2r"], [f"{plugins}:not_an_engine"], 3, 0, None, 1e-8, "armature", "built")
+
+
+def test_a_plugin_that_raises_when_built_is_an_error_row_of_the_run(tmp_path, plugins):
+    out = tmp_path / "rep"
+    summary = run(settings_from(["planar_2r"], [f"{plugins}:failing"], 3, 0, ["M"], 1e-8, "armature", "built"), out,
+                  html=False)
+    cell = next(c for c in summary["cells"] if c["engine"] == f"{plugins}:failing")
+    assert cell["verdict"] == "error" and cell["message"] == "RuntimeError: no licence server"
+
+
+@pytest.mark.parametrize(("robots", "engines", "quantities", "needle"), [
+    (["planar_2r", "planar_2r"], ["pinocchio"], None, "robots: 'planar_2r' given twice"),
+    (["planar_2r"], ["pinocchio", "pinocchio"], None, "--engines: 'pinocchio' given twice"),
+    (["planar_2r"], ["pinocchio"], ["M", "M"], "--quantities: 'M' given twice"),
+    ([], ["pinocchio"], None, "robots: no robot given"),
+    (["planar_2r"], [], None, "--engines: no engine given"),
+    (["planar_2r"], ["pinocchio"], [], "--quantities: empty list"),
+])
+def test_settings_refuse_empty_lists_and_names_given_twice(robots, engines, quantities, needle):
+    from refmodel.errors import RobocheckError
+
+    with pytest.raises(RobocheckError, match=re.escape(needle)):
+        settings_from(robots, engines, 3, 0, quantities, 1e-8, "armature", "built")
+
+
+def test_the_same_file_given_by_two_paths_is_one_robot(tmp_path):
+    from cases.catalog import bundled_cases
+    from refmodel.errors import RobocheckError
+
+    source = next(c for c in bundled_cases() if c.name == "planar_3r").path
+    f = tmp_path / "arm.toml"
+    f.write_text(Path(source).read_text())
+    (tmp_path / "sub").mkdir()
+    with pytest.raises(RobocheckError, match="are the same robot"):
+        settings_from([str(f), str(tmp_path / "sub" / ".." / "arm.toml")], ["pinocchio"], 3, 0, None, 1e-8,
+                      "armature")
+
+
+def test_seed_limits():
+    from refmodel.errors import RobocheckError
+
+    for seed in (0, 2**32 - 1):
+        assert settings_from(["planar_2r"], ["pinocchio"], 2, seed, None, 1e-8, "armature").seed == seed
+    for seed in (-1, 2**32, 2**64):
+        with pytest.raises(RobocheckError, match=r"--seed: must be an integer from 0 to 4294967295"):
+            settings_from(["planar_2r"], ["pinocchio"], 2, seed, None, 1e-8, "armature")
+
+
+def test_a_fresh_run_deletes_only_part_files_of_its_folder(tmp_path):
+    out = tmp_path / "rep"
+    settings = settings_from(["planar_2r"], ["pinocchio"], 2, 0, ["fk"], 1e-8, "armature", "built")
+    run(settings, out, html=False)
+    (out / "parts" / "my-notes.txt").write_text("mine")
+    (out / "parts" / "007.csv").write_text("a stale part")
+    run(settings, out, html=False)
+    assert (out / "parts" / "my-notes.txt").read_text() == "mine"
+    assert sorted(p.name for p in (out / "parts").iterdir()) == ["000.csv", "000.json", "my-notes.txt"]
+
+
+def test_robots_as_arguments_equal_robots_given_with_the_option(tmp_path):
+    a = robocheck("run", "planar_2r", "--engines", "pinocchio", "scara", "--build", "built", "--n", "3",
+                  "--quantities", "fk,M", "--out", str(tmp_path / "a"))  # robots before and after options
+    b = robocheck("run", "--robots", "planar_2r,scara", "--engines", "pinocchio", "--build", "built", "--n", "3",
+                  "--quantities", "fk,M", "--out", str(tmp_path / "b"))
+    assert a.returncode == b.returncode == 0, a.stderr + b.stderr
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+
+
+def test_ee_link_chooses_the_end_effector_of_every_urdf_robot_given_as_a_path(tmp_path):
+    """--ee-link: the run checks the robot loaded with that link (run.json records it; a run
+    without it writes no ee_link key, as before); bundled robots keep their own."""
+    from adapters.refmodel_ import RefmodelEngine
+    from cases.catalog import bundled_cases
+    from refmodel.loading import load_robot
+
+    ur5 = next(c for c in bundled_cases() if c.name == "ur5")
+    settings = settings_from([str(ur5.path), "planar_2r"], ["pinocchio"], 3, 0, ["fk"], 1e-8, "armature", "built",
+                             ee_link="wrist_2_link")
+    out = tmp_path / "rep"
+    summary = run(settings, out, html=False)
+    assert json.loads((out / "run.json").read_text())["ee_link"] == "wrist_2_link"
+    assert "end-effector link: 'wrist_2_link'" in summary["robot_notes"][0]["notes"]
+    assert not any("wrist_2_link" in n for n in summary["robot_notes"][1]["notes"])
+    df = pd.read_csv(out / "results.csv")
+    assert (df.verdict == "agrees").all() and len(set(df.robot)) == 2
+    chosen, default = load_robot(ur5.path, ee_link="wrist_2_link"), load_robot(ur5.path)
+    assert chosen.n < default.n  # wrist_2_link ends the chain before the last joints
+    assert not np.allclose(RefmodelEngine(chosen).fk(np.zeros(chosen.n)), RefmodelEngine(default).fk(np.zeros(6)))
+    assert "ee_link" not in settings_from(["planar_2r"], ["pinocchio"], 3, 0, None, 1e-8, "armature").to_json()
+
+
+def test_memory_budget_from_the_environment_and_the_largest_n_that_fits(monkeypatch):
+    """ROBOCHECK_MEMORY_BUDGET sets the budget; a refused run names the estimate, the budget and
+    the largest --n whose estimate fits (and that --n passes)."""
+    from reports import budget as bd
+
+    assert bd.parse_bytes("12GiB") == 12 << 30 and bd.parse_bytes("500 MB") == 500_000_000
+    assert bd.parse_bytes("1e9") == 10**9 and bd.parse_bytes("64kib") == 65536
+    for bad in ("", "-1GiB", "0", "12 parsecs", "GiB"):
+        with pytest.raises(bd.RobocheckError, match="ROBOCHECK_MEMORY_BUDGET: expected a positive size"):
+            bd.parse_bytes(bad)
+    monkeypatch.setenv("ROBOCHECK_MEMORY_BUDGET", "200MiB")
+    assert bd.memory_budget() == (200 << 20, "ROBOCHECK_MEMORY_BUDGET=200MiB")  # pytest runs without ulimit -v
+    with pytest.raises(bd.MemoryBudgetExceeded) as refused:
+        settings_from(["panda"], ["pinocchio"], 100_000, 0, None, 1e-8, "armature", "built")
+    msg = str(refused.value)
+    assert "--n: 100000 states of panda (7 joints) x 1 engine model x 11 quantities need about" in msg
+    assert "above the budget of 200 MiB (ROBOCHECK_MEMORY_BUDGET=200MiB)" in msg
+    fit = int(re.search(r"at most --n (\d+) fits", msg).group(1))
+    settings_from(["panda"], ["pinocchio"], fit, 0, None, 1e-8, "armature", "built")
+    with pytest.raises(bd.MemoryBudgetExceeded):
+        settings_from(["panda"], ["pinocchio"], fit + 1, 0, None, 1e-8, "armature", "built")
+
+
+def test_memory_estimates_grow_with_what_is_asked():
+    from reports import budget as bd
+    from reports.crosscheck import ALL_QUANTITIES
+
+    one = bd.robot_run_bytes(7, 1000, ALL_QUANTITIES, ["mujoco"], 1)
+    assert bd.robot_run_bytes(7, 2000, ALL_QUANTITIES, ["mujoco"], 1) > one
+    assert bd.robot_run_bytes(7, 1000, ALL_QUANTITIES, ["mujoco"], 2) > one
+    assert bd.robot_run_bytes(14, 1000, ALL_QUANTITIES, ["mujoco"], 1) > one
+    assert bd.robot_run_bytes(7, 1000, ("fk",), ["mujoco"], 1) < one
+    # Pinocchio's Data holds n^3 tensors: 4.0 GiB measured for one model of n = 400 (two copies)
+    assert 3.5 * 2**30 < bd.model_bytes("pinocchio", 400, batched=False) < 5 * 2**30
+    assert bd.eval_bytes(5000, ("M",), "refmodel") > bd.eval_bytes(5000, ("fk", "J"), "refmodel") * 10

@@ -448,8 +448,14 @@ def test_physically_invalid_is_its_own_class(tmp_path: Path) -> None:
 
 
 def test_missing_file(tmp_path: Path) -> None:
-    with pytest.raises(RobotFileError, match=r"missing\.urdf: file: cannot read"):
+    with pytest.raises(RobotFileError, match=r"missing\.urdf: file: no such file"):
         load_urdf(tmp_path / "missing.urdf")
+
+
+def test_directory_named_like_a_file(tmp_path: Path) -> None:
+    (tmp_path / "arm.urdf").mkdir()
+    with pytest.raises(RobotFileError, match=r"arm\.urdf: file: is a directory"):
+        load_urdf(tmp_path / "arm.urdf")
 
 
 def test_massless_and_point_masses(tmp_path: Path) -> None:

@@ -8,6 +8,8 @@ Modules, from the bottom up (each imports only those above it):
 - :mod:`~cases.exercises.results`: verdicts, findings, entry and answer results;
 - :mod:`~cases.exercises.parser`: the whitelist tokenizer and parser of expressions and
   conditions (answers are never evaluated as Python), :class:`AnswerError`;
+- :mod:`~cases.exercises.budget`: the symbolic budget of one answer (expanded-size
+  estimates of parsed trees, "answer too large to check", CPU time);
 - :mod:`~cases.exercises.evaluation`: parsed trees to SymPy or to numpy values;
 - :mod:`~cases.exercises.trig_canonical`: the canonical form deciding trigonometric
   polynomial identities;

@@ -14,8 +14,11 @@ Expressions follow :mod:`cases.exercises.parser`, in the names the entry allows 
 definition may only stand for names the entry could use itself). Matrices are TOML lists
 of rows (a 1 x 1 matrix may be a bare expression, a vector a flat list); matrix indices in
 messages are 1-based (``B[1,2]``). Limits: :data:`MAX_MATRIX` rows and columns,
-:data:`MAX_ENTRIES` entries, :data:`MAX_TOTAL_TERMS` expanded terms in the whole answer,
-:data:`MAX_BRANCHES` alternatives per condition. Every problem raises
+:data:`MAX_ENTRIES` entries, :data:`MAX_BRANCHES` alternatives per condition,
+:data:`MAX_SOLUTIONS` inverse-kinematics solutions; every expression and relation within the
+parser's size limits *as the checker compares it* (definitions and, in physical space, the
+coefficients written out: :func:`cases.exercises.budget.refusal`, "answer too large to
+check") and :data:`MAX_TOTAL_TERMS` such terms in the whole answer. Every problem raises
 :class:`~cases.exercises.parser.AnswerError` with ``FILE: FIELD: problem`` (exit code 2 in
 the CLI).
 """
@@ -23,18 +26,22 @@ the CLI).
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from cases.exercises.budget import SpaceSizes, expanded_size, refusal, space_sizes
 from cases.exercises.loading import EntrySpec, Exercise, ExpressionFields, read_toml
 from cases.exercises.parser import (
     AnswerError,
     Condition,
     Namespace,
+    Node,
     Parsed,
     ParseError,
+    Sum,
     free_names,
     parse_condition,
     parse_definitions,
@@ -45,6 +52,7 @@ MAX_MATRIX = 12
 MAX_ENTRIES = 64
 MAX_TOTAL_TERMS = 500_000
 MAX_BRANCHES = 16
+MAX_SOLUTIONS = 16
 
 
 @dataclass(frozen=True)
@@ -71,19 +79,23 @@ def _names_through(node_names: Iterable[str], definitions: dict[str, set[str]]) 
 
 class _AnswerFields(ExpressionFields):
     """The reader of an answer file: entry expressions may use the answer's definitions (only
-    for names the entry allows), and the expanded size of the whole answer is bounded."""
+    for names the entry allows), and the expanded size of each expression and of the whole
+    answer, as the checker will compare them (:mod:`cases.exercises.budget`), is bounded."""
 
-    def __init__(self, file: str) -> None:
+    def __init__(self, file: str, exercise: Exercise) -> None:
         super().__init__(file, AnswerError)
+        self.exercise = exercise
         self.defs: dict[str, Parsed] = {}
         self.total = 0
         # the names each definition finally stands for (transitively)
         self.def_names: dict[str, set[str]] = {}
+        self.sizes = SpaceSizes({}, {})
 
     def define(self, definitions: dict[str, Parsed]) -> None:
         self.defs = definitions
         for name, p in definitions.items():
             self.def_names[name] = _names_through(free_names(p.node), self.def_names)
+        self.sizes = space_sizes(self.exercise.model.coefficients, definitions)
 
     def _with_definitions(self, ns: Namespace) -> Namespace:
         return Namespace(ns.n, ns.joint_vars, ns.parameters, {k: p.size for k, p in self.defs.items()})
@@ -98,10 +110,21 @@ class _AnswerFields(ExpressionFields):
         ns = spec.namespace
         p = self.expr(value, where, self._with_definitions(ns))
         self._allowed(free_names(p.node), where, ns)
-        self.total += p.size.terms
+        self.total += self.checked_size(p.node, where, spec)
         if self.total > MAX_TOTAL_TERMS:
-            raise self.fail(where, f"the answer as a whole is too large (over {MAX_TOTAL_TERMS} terms expanded)")
+            raise self.fail(where, f"answer too large to check: the answer as a whole is over {MAX_TOTAL_TERMS} "
+                                   "terms expanded")
         return p
+
+    def checked_size(self, node: Node, where: str, spec: EntrySpec) -> int:
+        """The expanded terms of ``node`` as the checker compares it (definitions and, in
+        physical space, coefficients written out; ``Size.cost``), refused beyond the parser's
+        limits."""
+        size = expanded_size(node, self.sizes.of(spec.space))
+        problem = refusal(size, self._written_out(node, spec))
+        if problem:
+            raise self.fail(where, problem)
+        return size.cost
 
     def matrix(self, value: Any, where: str, spec: EntrySpec, shape: tuple[int, int]) -> list[list[Parsed]]:
         r, c = shape
@@ -125,6 +148,36 @@ class _AnswerFields(ExpressionFields):
             out.append([self.entry_expr(v, f"{where}[{i + 1},{j + 1}]", spec) for j, v in enumerate(row)])
         return out
 
+    def _written_out(self, node: Node, spec: EntrySpec) -> str:
+        """What the checker writes out in ``node``: definitions, coefficients (physical space)."""
+        names = free_names(node)
+        parts = []
+        if names & set(self.defs):
+            parts.append("your definitions")
+        if spec.space == "physical":
+            coef = sorted(_names_through(names, self.def_names) & set(self.exercise.model.coefficients))
+            if coef:
+                parts.append(f"the coefficients {', '.join(coef)} in the physical parameters")
+        return f"with {' and '.join(parts)} written out" if parts else ""
+
+    def solutions(self, value: Any, where: str, spec: EntrySpec, n: int) -> list[list[Parsed]]:
+        """An ik_solutions entry: 1..MAX_SOLUTIONS solutions, each a list of n expressions."""
+        what = f"a list of solutions, each a list of {n} expressions"
+        if not isinstance(value, list) or not value:
+            got = "an empty list" if isinstance(value, list) else type(value).__name__
+            raise self.fail(where, f"expected {what}, got {got}")
+        if len(value) > MAX_SOLUTIONS:
+            raise self.fail(where, f"{len(value)} solutions: at most {MAX_SOLUTIONS} solutions are checked "
+                                   f"(the exercise asks for {spec.count})")
+        out = []
+        for i, sol in enumerate(value):
+            w = f"{where}[{i + 1}]"
+            if not isinstance(sol, list) or len(sol) != n:
+                got = f"{len(sol)} expressions" if isinstance(sol, list) else type(sol).__name__
+                raise self.fail(w, f"expected solution {i + 1} as a list of {n} expressions (one per joint), got {got}")
+            out.append([self.entry_expr(x, f"{where}[{i + 1},{j + 1}]", spec) for j, x in enumerate(sol)])
+        return out
+
     def condition(self, value: Any, where: str, spec: EntrySpec) -> Condition:
         items = value if isinstance(value, list) else [value]
         if not items or len(items) > 32:
@@ -141,10 +194,12 @@ class _AnswerFields(ExpressionFields):
         for cond in conds:
             for rel in relations(cond):
                 self._allowed(free_names(rel.lhs) | free_names(rel.rhs), where, ns)
+                self.total += self.checked_size(Sum(((1, rel.lhs), (-1, rel.rhs))), where, spec)
+        count = math.prod(len(c.branches) for c in conds)  # before building them: 2^32 for 32 "x or y"
+        if count > MAX_BRANCHES:
+            raise self.fail(where, f"{count} alternatives ('or') in total (limit {MAX_BRANCHES})")
         branches = [tuple(itertools.chain.from_iterable(combo))
                     for combo in itertools.product(*(c.branches for c in conds))]
-        if len(branches) > MAX_BRANCHES:
-            raise self.fail(where, f"{len(branches)} alternatives ('or') in total (limit {MAX_BRANCHES})")
         return Condition(tuple(branches))
 
 
@@ -152,10 +207,14 @@ def load_answer(path: str | Path, exercise: Exercise) -> Answer:
     """Read, parse and validate an answer file against ``exercise`` (no SymPy involved)."""
     path = Path(path)
     raw = read_toml(path, AnswerError)
-    f = _AnswerFields(str(path))
+    f = _AnswerFields(str(path), exercise)
     f.table(raw, "", {"exercise", "student", "notes", "definitions", "answer"})
+    for k in ("exercise", "student", "notes"):
+        if k in raw:
+            f.text(raw[k], k)
     if "exercise" in raw and raw["exercise"] not in (exercise.name, exercise.path.stem):
-        raise f.fail("exercise", f"this answer is for {raw['exercise']!r}, not for {exercise.name!r}")
+        named = raw["exercise"] if len(raw["exercise"]) <= 80 else raw["exercise"][:80] + "..."
+        raise f.fail("exercise", f"this answer is for {named!r}, not for {exercise.name!r}")
     try:
         defs = parse_definitions(f.table(raw.get("definitions", {}), "definitions"), exercise.all_names())
     except ParseError as e:
@@ -175,9 +234,7 @@ def load_answer(path: str | Path, exercise: Exercise) -> Answer:
         if spec.kind in ("matrix", "factorisation", "dh_table"):
             values[spec.key] = f.matrix(v, w, spec, spec.shape)
         elif spec.kind == "ik_solutions":
-            if not isinstance(v, list) or not v or len(v) > 16:
-                raise f.fail(w, f"expected a list of solutions, each a list of {exercise.model.n} expressions")
-            values[spec.key] = f.matrix(v, w, spec, (len(v), exercise.model.n))
+            values[spec.key] = f.solutions(v, w, spec, exercise.model.n)
         elif spec.kind == "condition":
             values[spec.key] = f.condition(v, w, spec)
         else:

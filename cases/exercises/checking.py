@@ -10,6 +10,10 @@ each entry of the answer to the check of its kind:
 - inverse-kinematics solution sets (Siciliano 2.12, seed 003): :mod:`cases.exercises.ik`;
 - text entries are shown, not checked; entries the answer lacks are "missing".
 
+The symbolic work of one answer is bounded by :mod:`cases.exercises.budget` (estimated
+expanded sizes, then CPU time): an item beyond the budget gets a numeric verdict and a
+note saying why, so no answer can stall a batch of checks.
+
 :func:`format_result` is the terminal report of ``robocheck exercise check``.
 """
 
@@ -18,6 +22,7 @@ from __future__ import annotations
 import time
 
 from cases.exercises.answer_files import Answer
+from cases.exercises.budget import AnswerBudget
 from cases.exercises.conditions import check_condition
 from cases.exercises.context import Context
 from cases.exercises.ik import check_ik
@@ -25,10 +30,13 @@ from cases.exercises.matrices import check_dh, check_factorisation, check_matrix
 from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, WRONG, CheckResult, EntryResult
 
 
-def check_answer(answer: Answer, *, seed: int = 0, samples: int = 24) -> CheckResult:
-    """Check every entry of ``answer`` (see the module docstring)."""
+def check_answer(answer: Answer, *, seed: int = 0, samples: int = 24,
+                 budget: AnswerBudget | None = None) -> CheckResult:
+    """Check every entry of ``answer`` (see the module docstring) within ``budget`` (a fresh
+    :class:`~cases.exercises.budget.AnswerBudget` by default: items beyond it are checked at
+    the samples only, the finding says so)."""
     t0 = time.perf_counter()
-    ctx = Context(answer, seed, samples)
+    ctx = Context(answer, seed, samples, budget)
     out = []
     for spec in answer.exercise.entries:
         if spec.key not in answer.values:

@@ -36,6 +36,8 @@ polynomial inequalities are not decided symbolically here.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import sympy as sp
 from numpy.typing import NDArray
@@ -44,7 +46,7 @@ from cases.exercises import hints
 from cases.exercises.context import Context
 from cases.exercises.evaluation import numeric_values, to_sympy
 from cases.exercises.loading import EntrySpec
-from cases.exercises.parser import Condition, Parsed, Relation, Sym, free_names, relations
+from cases.exercises.parser import Condition, Parsed, Relation, Size, Sum, Sym, free_names, relations
 from cases.exercises.results import CORRECT, NUMERIC, SYMBOLIC, WRONG, EntryResult, Finding, method_of
 from cases.exercises.trig_canonical import canonical
 
@@ -60,7 +62,8 @@ def _text(ctx: Context, branch: tuple[Relation, ...]) -> str:
         lhs, rhs = (hints.show(to_sympy(x, ctx.table), ctx.qs) for x in (r.lhs, r.rhs))
         return f"{lhs} {r.op} {rhs}"
 
-    return " and ".join(one(r) for r in branch)
+    text = " and ".join(one(r) for r in branch)
+    return text if len(text) <= 300 else text[:300] + "..."
 
 
 _DOMAIN_TEXT = {"positive": "> 0 (declared positive)", "nonnegative": ">= 0 (declared nonnegative)",
@@ -145,7 +148,7 @@ def _first_nonzero_target(ctx: Context, spec: EntrySpec, targets: list[sp.Expr],
     decided, bad_target, cex = True, "", ""
     for t_name, t in zip(spec.targets, targets):
         e = t.xreplace(sub)
-        form = canonical(e, ctx.qs)
+        form = ctx.symbolic(partial(canonical, e, ctx.qs), None)
         vals = ctx.values(e, env)
         scale = 1.0 + float(np.max(np.abs(ctx.values(t, ctx.env_phys))))
         num_bad = adm & ~(np.abs(vals) <= 1e-9 * scale)
@@ -166,9 +169,17 @@ def _vanish(ctx: Context, spec: EntrySpec, cond: Condition) -> EntryResult:
     n_valid = n_bad = 0
     for k, branch in enumerate(cond.branches):
         where = f"alternative {k + 1} ({_text(ctx, branch)})" if len(cond.branches) > 1 else _text(ctx, branch)
-        sub, problem = _solve(ctx, branch)
+        too_large = ctx.budget.admit(Size(sum(ctx.size(Sum(((1, r.lhs), (-1, r.rhs))), spec).cost
+                                              for r in branch if r.op == "=")))
+        sub: dict[sp.Symbol, sp.Expr] = {}
+        if too_large:
+            problem = f"cannot be checked: the equations are too large to solve ({too_large})"
+        else:
+            sub, problem = ctx.symbolic(partial(_solve, ctx, branch),
+                                        (sub, "cannot be checked: the answer's symbolic budget ran out"))
         if problem:
-            findings.append(Finding(where, False, SYMBOLIC, problem))
+            findings.append(Finding(where, False, NUMERIC if problem.startswith("cannot be checked") else SYMBOLIC,
+                                    problem))
             n_bad += 1
             continue
         env, adm, why = _admissible(ctx, branch, sub)

@@ -13,7 +13,8 @@ parsed trees (never from Python evaluation of the answer).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from typing import TypeVar
 
 import numpy as np
 import sympy as sp
@@ -21,17 +22,23 @@ from numpy.typing import NDArray
 
 from cases.exercises import hints
 from cases.exercises.answer_files import Answer
+from cases.exercises.budget import AnswerBudget, expanded_size, space_sizes
 from cases.exercises.evaluation import numeric_values, to_sympy
 from cases.exercises.loading import EntrySpec
-from cases.exercises.parser import Parsed
+from cases.exercises.parser import Node, Parsed, Size, free_names
 from cases.exercises.reference import Reference
+
+T = TypeVar("T")
 
 
 class Context:
-    """Reference, random samples and the answer's symbols/values for one check."""
+    """Reference, random samples and the answer's symbols/values for one check, and the
+    answer's symbolic budget (:mod:`cases.exercises.budget`)."""
 
-    def __init__(self, answer: Answer, seed: int, samples: int) -> None:
+    def __init__(self, answer: Answer, seed: int, samples: int, budget: AnswerBudget | None = None) -> None:
         self.answer = answer
+        self.budget = budget if budget is not None else AnswerBudget()
+        self.sizes = space_sizes(answer.exercise.model.coefficients, answer.definitions)
         self.ex = answer.exercise
         self.ref = Reference(self.ex)
         self.N = samples
@@ -47,6 +54,9 @@ class Context:
         for name, p in answer.definitions.items():
             self.table[name] = to_sympy(p.node, self.table)
         self._with_defs: dict[int, dict[str, NDArray]] = {}
+        self._def_names: dict[str, set[str]] = {}
+        for name, p in answer.definitions.items():
+            self._def_names[name] = self.names_of(p.node)
 
     def draw(self, N: int, params: bool = True) -> dict[str, NDArray]:
         """Random joint variables, velocities, parameters and derived coefficients (N,)."""
@@ -86,6 +96,33 @@ class Context:
         """The answer expression in SymPy; in physical space with coefficients substituted."""
         e = to_sympy(p.node, self.table)
         return self.ref.physical(e) if spec.space == "physical" else e
+
+    def names_of(self, node: Node) -> set[str]:
+        """The names a tree stands for, through the answer's definitions."""
+        out: set[str] = set()
+        for name in free_names(node):
+            out |= self._def_names.get(name, {name})
+        return out
+
+    def size(self, node: Node, spec: EntrySpec) -> Size:
+        """Estimated expanded size of an answer tree as the entry compares it."""
+        return expanded_size(node, self.sizes.of(spec.space))
+
+    def numeric_only(self, nodes: Sequence[Node], spec: EntrySpec) -> str:
+        """Why an item made of these trees is compared at the samples only ("" if it may be
+        decided symbolically; its estimated size is then charged to the answer's budget)."""
+        terms = sum(self.size(node, spec).cost for node in nodes)
+        why = self.budget.admit(Size(terms))
+        return f"checked at the samples only: {why}" if why else ""
+
+    def budget_note(self) -> str:
+        """"" while the answer's CPU budget lasts, else why the rest is numeric."""
+        why = self.budget.note()
+        return f"checked at the samples only: {why}" if why else ""
+
+    def symbolic(self, fn: Callable[[], T], default: T) -> T:
+        """fn() within the answer's symbolic budget, else ``default``."""
+        return self.budget.run(fn, default)
 
     @staticmethod
     def values(expr: sp.Expr, env: Mapping[str, NDArray]) -> NDArray:

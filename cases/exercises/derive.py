@@ -23,13 +23,14 @@ import sympy as sp
 
 from cases.catalog import case_names, resolve_robot
 from cases.exercises.hints import tidy
-from cases.exercises.loading import MAX_FILE_BYTES, ExerciseError, exercise_names, load_exercise
+from cases.exercises.loading import MAX_DYNAMICS_JOINTS, MAX_FILE_BYTES, ExerciseError, exercise_names, load_exercise
 from cases.exercises.reference import Reference, geometric_jacobian
 from cases.exercises.trig_canonical import canonical, canonical_expr
 from refmodel import symbolic as rs
+from refmodel.file_reading import brief
 from refmodel.robot import Robot
 
-MAX_DERIVE_JOINTS = 4
+MAX_DERIVE_JOINTS = MAX_DYNAMICS_JOINTS
 
 
 def _reduced_numeric(e: sp.Expr, qs: list[sp.Symbol]) -> sp.Expr:
@@ -90,7 +91,11 @@ def derive(target: str, quantity: str, *, coefficients: bool = False) -> tuple[s
     if coefficients:
         if not ref.coefficients:
             raise ExerciseError(target, "--coefficients", "this exercise defines no coefficients")
-        M = M.applyfunc(lambda e: rs.regroup_expr(ref.reduced(e), ref.coefficients))
+        try:
+            M = M.applyfunc(lambda e: rs.regroup_expr(ref.reduced(e), ref.coefficients))
+        except (ValueError, sp.PolynomialError) as err:
+            raise ExerciseError(target, "--coefficients", f"{quantity} is not a combination of the exercise's "
+                                f"coefficients ({', '.join(map(str, ref.coefficients))}): {brief(err, 160)}") from None
     return M.applyfunc(tidy), ref.n
 
 
@@ -104,7 +109,8 @@ def is_exercise(target: str) -> bool:
     if path.suffix.lower() != ".toml" or not path.is_file():
         return False
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8")[:MAX_FILE_BYTES])
+        with open(path, "rb") as fh:  # a peek: the loader reports what is wrong with the file
+            data = tomllib.loads(fh.read(MAX_FILE_BYTES).decode("utf-8-sig"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError):
         return False
     return "model" in data or "entries" in data

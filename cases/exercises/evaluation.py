@@ -16,7 +16,9 @@ recursion is safe.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
+from fractions import Fraction
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -64,12 +66,20 @@ def to_sympy(node: Node, names: Mapping[str, sp.Basic]) -> sp.Expr:
     return walk(node)
 
 
+def _as_float(v: Fraction) -> float:
+    """float(v), or +-inf beyond the float range (the parser folds 1e30^12 exactly)."""
+    try:
+        return float(v)
+    except OverflowError:
+        return math.inf if v > 0 else -math.inf
+
+
 def numeric_values(node: Node, env: Mapping[str, NDArray], size: int) -> NDArray:
     """Values of a parsed tree for ``size`` samples; ``env`` maps names to arrays (size,)."""
 
     def walk(x: Node) -> NDArray:
         if isinstance(x, Num):
-            return np.full(size, float(x.value))
+            return np.full(size, _as_float(x.value))
         if isinstance(x, Sym):
             return np.full(size, np.pi) if x.name == "pi" else np.broadcast_to(env[x.name], (size,))
         if isinstance(x, Call):

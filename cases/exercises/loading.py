@@ -29,26 +29,42 @@ the answer::
     space = "physical"                 # or "coefficients": compare in a1..ak as free symbols
     subs = { a2 = "0" }                # optional substitution applied to the reference
 
-Expressions follow :mod:`cases.exercises.parser`. Every problem raises
+Expressions follow :mod:`cases.exercises.parser`. ``model.robot`` is a bundled robot or a
+robot file (a relative path is relative to the exercise's folder), loaded with the exercise
+so that its problems are reported as that field's; ``ik_solutions`` entries need it (a
+spherical wrist, with a ``[target]``), every other kind but ``text`` needs
+``[[model.links]]``. Limits: :data:`MAX_JOINTS` joints, :data:`MAX_DYNAMICS_JOINTS` for C, c,
+g, T, U and factorisations (as ``robocheck exercise derive``). Every problem raises
 :class:`ExerciseError` with ``FILE: FIELD: problem`` (exit code 2 in the CLI), through the
 field reader of :mod:`refmodel.toml_fields`. Answer files are read by
-:mod:`cases.exercises.answer_files`, with the same file limits (:func:`read_toml`).
+:mod:`cases.exercises.answer_files`, with the same file limits (:func:`read_toml`: a regular
+UTF-8 file of at most :data:`MAX_FILE_BYTES`, no dotted key of more than
+:data:`refmodel.toml_fields.MAX_DOTTED_PARTS` parts).
 """
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from cases.exercises.parser import AnswerError, Namespace, Parsed, ParseError, check_name, parse_expression
-from refmodel.toml_fields import FieldReader
+from refmodel.errors import RobocheckError
+from refmodel.file_reading import brief, read_regular_file
+from refmodel.toml_fields import FieldReader, check_dotted_keys
 
 EXERCISES_DIR = Path(__file__).parent
 ANSWERS_DIR = EXERCISES_DIR / "answers"
 
 MAX_FILE_BYTES = 256_000
+#: Joints of an exercise's robot: the closed forms of a 6-joint arm (fk, J, B element by
+#: element: the Stanford arm's m_11) take seconds, of 7 joints (full B) most of a minute.
+MAX_JOINTS = 6
+#: Joints for C, c, g, T, U and factorisations (SymPy's full dynamic model: ~15 s at n = 4,
+#: ~95 s at n = 5); the same limit as ``robocheck exercise derive``.
+MAX_DYNAMICS_JOINTS = 4
 
 DOMAINS = ("positive", "nonnegative", "real")
 KINDS = ("matrix", "dh_table", "ik_solutions", "condition", "factorisation", "text")
@@ -146,24 +162,24 @@ class Exercise:
 
 
 def read_toml(path: Path, error: type[AnswerError]) -> dict[str, Any]:
-    """The parsed TOML of an exercise or answer file of at most MAX_FILE_BYTES UTF-8 bytes."""
+    """The parsed TOML of an exercise or answer file: a regular file (not a directory, a pipe
+    or a device such as /dev/zero, which would hang or fill the memory) of at most
+    MAX_FILE_BYTES UTF-8 bytes (a UTF-8 byte order mark is allowed), never read beyond that."""
     name = str(path)
+    what = "an answer file" if error is AnswerError else "an exercise file"
+    raw = read_regular_file(name, path, limit=MAX_FILE_BYTES, what=what, error=error)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise error(name, "file", "no such file") from None
-    except OSError as e:
-        raise error(name, "file", f"cannot read ({e.strerror})") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise error(name, "file", f"{len(raw)} bytes, larger than the limit of {MAX_FILE_BYTES}")
-    try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as e:
-        raise error(name, "file", f"not UTF-8 text (byte {e.start})") from None
+        raise error(name, "file", f"not UTF-8 text (byte {e.start} is {raw[e.start:e.start + 1]!r}): "
+                                  "save it as UTF-8") from None
+    if not text.strip():
+        raise error(name, "file", f"empty file (expected {what.split()[1]} in TOML)")
+    check_dotted_keys(name, text, error, "file")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise error(name, "file", f"not valid TOML: {e}") from None
+        raise error(name, "file", f"not valid TOML: {brief(e, 200)}") from None
     except RecursionError:
         raise error(name, "file", "not valid TOML: nested too deeply") from None
 
@@ -192,8 +208,9 @@ class ExpressionFields(FieldReader[AnswerError]):
 
     def ints(self, value: Any, where: str, lo: int, hi: int) -> tuple[int, ...]:
         """A non-empty list of integers in lo..hi (1-based indices)."""
-        if not isinstance(value, list) or not value or not all(type(v) is int and lo <= v <= hi for v in value):
-            raise self.fail(where, f"expected a non-empty list of integers in {lo}..{hi}")
+        if not isinstance(value, list) or not value or not all(type(v) is int and lo <= v <= hi for v in value) \
+                or len(set(value)) != len(value):
+            raise self.fail(where, f"expected a non-empty list of distinct integers in {lo}..{hi}")
         return tuple(value)
 
     def name(self, name: str, where: str, what: str) -> str:
@@ -274,18 +291,41 @@ def _model(f: ExpressionFields, raw: dict[str, Any]) -> Model:
     params = _parameters(f, m)
     ns = Namespace(0, False, tuple(params))
     if "robot" in m:
-        from cases.catalog import resolve_robot  # the catalogue imports numpy: only when a robot is named
-
-        robot = resolve_robot(f.text(m["robot"], "model.robot"))
-        return Model(dict(params), robot=m["robot"], n_robot=robot.n)
+        if "links" in m:
+            raise f.fail("model.robot", "give either model.robot or [[model.links]], not both")
+        robot, n = _robot(f, f.text(m["robot"], "model.robot"))
+        return Model(dict(params), robot=robot, n_robot=n)
     raw_links = m.get("links")
-    if not isinstance(raw_links, list) or not raw_links:
+    if not isinstance(raw_links, list) or not raw_links or not all(isinstance(lk, dict) for lk in raw_links):
         raise f.fail("model.links", "expected a non-empty list of [[model.links]] tables (or model.robot)")
+    if len(raw_links) > MAX_JOINTS:
+        raise f.fail("model.links", f"{len(raw_links)} links: exercises are checked for at most {MAX_JOINTS} joints "
+                                    "(the closed forms grow too large)")
     links = [_link(f, lk, f"model.links[{i + 1}]", ns) for i, lk in enumerate(raw_links)]
     gravity = f.triple(m["gravity"], "model.gravity", ns) if "gravity" in m else None
     coeffs = _coefficients(f, m, params, ns)
     instance = f.table(m["instance"], "model.instance", {"robot", "values"}) if "instance" in m else None
     return Model(dict(params), tuple(links), None, 0, gravity, coeffs, instance)
+
+
+def _robot(f: ExpressionFields, name: str) -> tuple[str, int]:
+    """model.robot: a bundled robot, or a robot file (a relative path is relative to the
+    exercise's folder), loaded here so that its problems are reported as this field's
+    (``EX.toml: model.robot: cannot load 'arm.urdf': arm.urdf: ...``). Returns the name to
+    resolve it by and its number of joints."""
+    from cases.catalog import case_names, resolve_robot  # imports numpy: only when a robot is named
+
+    spec = name
+    if name not in case_names() and not Path(name).is_absolute():
+        spec = str(Path(f.file).parent / name)
+    try:
+        robot = resolve_robot(spec)
+    except RobocheckError as e:
+        raise f.fail("model.robot", f"cannot load {name!r}: {e}") from None
+    if robot.n > MAX_JOINTS:
+        raise f.fail("model.robot", f"{name!r} has {robot.n} joints: exercises are checked for at most "
+                                    f"{MAX_JOINTS} joints (the closed forms grow too large)")
+    return spec, robot.n
 
 
 def entry_shape(quantity: str, n: int) -> tuple[int, int]:
@@ -302,6 +342,9 @@ def _matrix_fields(f: ExpressionFields, e: dict[str, Any], w: str, kind: str, n:
         raise f.fail(f"{w}.quantity", f"expected one of {', '.join(QUANTITIES)}, got {quantity!r}")
     if quantity != "fk" and quantity != "J" and not model.dynamic:
         raise f.fail(f"{w}.quantity", f"{quantity} needs inertial data in model.links")
+    if (quantity in ("C", "c", "g", "T", "U") or kind == "factorisation") and n > MAX_DYNAMICS_JOINTS:
+        raise f.fail(f"{w}.quantity", f"{quantity} of a {n}-joint model: C, c, g, T, U and factorisations are "
+                                      f"checked for n <= {MAX_DYNAMICS_JOINTS} only (the expressions grow too large)")
     r, c = entry_shape(quantity, n)
     rows = f.ints(e["rows"], f"{w}.rows", 1, r) if "rows" in e else None
     cols = f.ints(e["cols"], f"{w}.cols", 1, c) if "cols" in e else None
@@ -322,9 +365,10 @@ def _box(f: ExpressionFields, e: dict[str, Any], w: str, model: Model) -> dict[s
     box = f.table(e.get("box", {}), f"{w}.box", set(model.coefficients))
     out = {}
     for k, v in box.items():
-        if not (isinstance(v, list) and len(v) == 2 and all(isinstance(x, int | float) for x in v)
+        if not (isinstance(v, list) and len(v) == 2
+                and all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x) for x in v)
                 and v[0] < v[1]):
-            raise f.fail(f"{w}.box.{k}", "expected [low, high]")
+            raise f.fail(f"{w}.box.{k}", "expected [low, high], finite numbers with low < high")
         out[k] = (float(v[0]), float(v[1]))
     return out
 
@@ -362,13 +406,20 @@ def _entry(f: ExpressionFields, raw: Any, i: int, model: Model, targets: tuple[s
     if kind not in KINDS:
         raise f.fail(f"{w}.kind", f"expected one of {', '.join(KINDS)}, got {kind!r}")
     n = model.n
+    if kind == "ik_solutions" and not model.robot:
+        raise f.fail(f"{w}.kind", "ik_solutions entries need a bundled robot (model.robot)")
+    if kind not in ("ik_solutions", "text") and not model.links:
+        raise f.fail(f"{w}.kind", f"{kind} entries need a symbolic model ([[model.links]]), not model.robot")
     space = e.get("space", "physical")
     if space not in ("physical", "coefficients") or (space == "coefficients" and not model.coefficients):
         raise f.fail(f"{w}.space", "expected 'physical' or 'coefficients' (the latter needs model.coefficients)")
     pnames = tuple(model.coefficients) if space == "coefficients" else (*model.parameters, *model.coefficients)
-    q_ok = bool(e.get("depends_on_q", kind not in ("ik_solutions", "condition")))
+    q_ok = e.get("depends_on_q", kind not in ("ik_solutions", "condition"))
+    if type(q_ok) is not bool:
+        raise f.fail(f"{w}.depends_on_q", f"expected true or false, got {type(q_ok).__name__}")
     ns = Namespace(n, q_ok, (*pnames, *targets))
-    kw: dict[str, Any] = {"key": key, "kind": kind, "title": str(e.get("title", "")), "space": space, "namespace": ns}
+    kw: dict[str, Any] = {"key": key, "kind": kind, "title": f.text(e.get("title", ""), f"{w}.title"), "space": space,
+                          "namespace": ns}
     if kind in ("matrix", "factorisation"):
         kw.update(_matrix_fields(f, e, w, kind, n, model))
     elif kind == "dh_table":
@@ -400,7 +451,7 @@ def load_exercise(spec: str | Path) -> Exercise:
     if "target" in raw:
         t = f.table(raw["target"], "target", {"kind", "R", "tolerance"})
         tol = t.get("tolerance", 1e-8)
-        if not (isinstance(tol, int | float) and 0 < tol < 0.1):
+        if not (isinstance(tol, int | float) and not isinstance(tol, bool) and 0 < tol < 0.1):
             raise f.fail("target.tolerance", "expected a number in (0, 0.1) (rad)")
         target_tol = float(tol)
         if t.get("kind") != "rotation" or not model.robot:
@@ -409,8 +460,9 @@ def load_exercise(spec: str | Path) -> Exercise:
         if "R" in t:
             R = t["R"]
             if not (isinstance(R, list) and len(R) == 3 and all(isinstance(r, list) and len(r) == 3 for r in R)
-                    and all(isinstance(x, int | float) for r in R for x in r)):
-                raise f.fail("target.R", "expected a 3 x 3 list of numbers")
+                    and all(isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+                            for r in R for x in r)):
+                raise f.fail("target.R", "expected a 3 x 3 list of finite numbers")
             target_rotation = tuple(tuple(float(x) for x in r) for r in R)
     raw_entries = raw.get("entries")
     if not isinstance(raw_entries, list) or not raw_entries:
@@ -419,6 +471,25 @@ def load_exercise(spec: str | Path) -> Exercise:
     keys = [e.key for e in entries]
     if len(set(keys)) != len(keys):
         raise f.fail("entries", f"duplicate keys in {keys}")
-    return Exercise(str(raw.get("name", path.stem)), str(raw.get("title", "")), str(raw.get("source", "")),
-                    str(raw.get("task", "")), path, model, entries, targets, target_rotation, target_tol)
+    if any(e.kind == "ik_solutions" for e in entries):
+        if not targets:
+            raise f.fail("target", "ik_solutions entries need a [target] table (kind = 'rotation')")
+        _check_wrist(f, str(model.robot))
+    text = {k: f.text(raw.get(k, ""), k) for k in ("title", "source", "task")}
+    return Exercise(f.text(raw.get("name", path.stem), "name"), text["title"], text["source"], text["task"], path,
+                    model, entries, targets, target_rotation, target_tol)
+
+
+def _check_wrist(f: ExpressionFields, robot: str) -> None:
+    """ik_solutions entries solve for a rotation target: the robot must be a spherical wrist."""
+    from cases.catalog import resolve_robot
+    from refmodel.ik import identify_structure
+
+    try:
+        structure = identify_structure(resolve_robot(robot)).name
+    except NotImplementedError:
+        structure = "no structure with a closed-form inverse"
+    if structure != "spherical_wrist":
+        raise f.fail("model.robot", f"{Path(robot).name!r} is not a spherical wrist ({structure.replace('_', ' ')}): "
+                                    "ik_solutions entries solve for a rotation target (Siciliano 2.12.5)")
 

@@ -28,6 +28,7 @@ both values) and, where one applies, a hint of :mod:`cases.exercises.hints`.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -39,7 +40,7 @@ from cases.exercises.context import Context
 from cases.exercises.evaluation import to_sympy
 from cases.exercises.hints import tidy
 from cases.exercises.loading import EntrySpec
-from cases.exercises.parser import Parsed
+from cases.exercises.parser import Call, Node, Parsed, Prod, Sum
 from cases.exercises.reference import dh_matrix
 from cases.exercises.results import CORRECT, NUMERIC, SYMBOLIC, WRONG, EntryResult, Finding, method_of
 from cases.exercises.trig_canonical import canonical, canonical_expr, simplify_is_zero
@@ -47,6 +48,8 @@ from refmodel.symbolic import regroup_expr
 
 REL_TOL = 1e-9
 SIMPLIFY_SECONDS = 2.0
+#: symbolic hints are looked for only when yours - reference has at most this many terms
+HINT_TERMS = 200
 
 
 def _decide(diff: sp.Expr, qs: Sequence[sp.Symbol], numerically_equal: bool) -> tuple[bool | None, Any]:
@@ -64,39 +67,86 @@ def _in_vocabulary(ctx: Context, expr: sp.Expr, used_coefficients: bool, spec: E
     if spec.space == "physical" and used_coefficients and ctx.ref.coefficients:
         try:
             return regroup_expr(ctx.ref.reduced(expr), ctx.ref.coefficients)
-        except ValueError:
+        except (ValueError, sp.PolynomialError):  # not a polynomial combination of the coefficients
             return expr
     return expr
 
 
+def _form_terms(form: dict[tuple[int, ...], sp.Expr]) -> int:
+    """Terms of a canonical form, its coefficients counted term by term (numerator and,
+    when it is a sum, denominator)."""
+    total = 0
+    for c in form.values():
+        num, den = sp.fraction(c)
+        d = len(sp.Add.make_args(den))
+        total += len(sp.Add.make_args(num)) + (d if d > 1 else 0)
+    return total
+
+
+def _has_sum_denominator(form: dict[tuple[int, ...], sp.Expr]) -> bool:
+    """True when a coefficient is a rational function with a sum in the denominator (the
+    term hints are about polynomials; expanding such a difference is slow)."""
+    return any(len(sp.Add.make_args(sp.fraction(c)[1])) > 1 for c in form.values())
+
+
+def _symbolic_hint(ctx: Context, spec: EntrySpec, p: Parsed, yours: sp.Expr, ref: sp.Expr,
+                   form: dict[tuple[int, ...], sp.Expr]) -> str:
+    """"missing term t", "extra term t", ... from the canonical form of yours - reference."""
+    uses_coef = bool(to_sympy(p.node, ctx.table).free_symbols & set(ctx.ref.coefficients))
+    d = tidy(_in_vocabulary(ctx, canonical_expr(form, ctx.qs), uses_coef, spec))
+    return hints.term_hint(d, tidy(_in_vocabulary(ctx, ref, uses_coef, spec)),
+                           tidy(_in_vocabulary(ctx, yours, uses_coef, spec)), ctx.qs) or ""
+
+
 def compare(ctx: Context, spec: EntrySpec, where: str, p: Parsed, ref: sp.Expr, y: NDArray, r: NDArray,
             tol: float, env: Mapping[str, NDArray]) -> Finding:
-    """One expression against the reference: verdict, method, hint and counterexample."""
-    yours = ctx.student(p, spec)
+    """One expression against the reference: verdict, method, hint and counterexample.
+
+    The symbolic decision and hints are skipped (numeric verdict, with a note) for an
+    expression over the symbolic budget of :mod:`cases.exercises.budget`, or once the
+    answer's CPU budget is spent."""
     bad = ~(np.abs(y - r) <= tol)
-    decided, form = _decide(yours - ref, ctx.qs, not bad.any())
+    numeric_why = ctx.numeric_only([p.node], spec)
+    decided: bool | None = None
+    form: dict[tuple[int, ...], sp.Expr] | None = None
+    yours: sp.Expr | None = None
+    if not numeric_why:
+        yours = ctx.student(p, spec)
+        diff = yours - ref
+        none: tuple[bool | None, Any] = (None, None)
+        decided, form = ctx.symbolic(partial(_decide, diff, ctx.qs, not bad.any()), none)
+        numeric_why = ctx.budget_note() if decided is None else ""
     ok = decided if decided is not None else not bad.any()
     method = SYMBOLIC if decided is not None else NUMERIC
     if ok:
-        note = "" if not bad.any() else "agrees symbolically; not finite at some samples"
+        note = numeric_why if decided is None else "" if not bad.any() else \
+            "agrees symbolically; not finite at some samples"
         return Finding(where, True, method, note)
     message = ""
-    if np.any(~np.isfinite(y)):
+    if yours is not None and yours.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+        message = f"undefined: it simplifies to {_short(hints.show(yours, ctx.qs))} (a division by zero?)"
+    elif np.any(np.isnan(y)):
         message = "not a real number at some samples (e.g. sqrt of a negative)"
+    elif np.any(np.isinf(y)):
+        message = "infinite at some samples (a division by zero, or a number beyond the float range)"
     else:
         message = hints.factor_hint(y, r, tol) or ""
-    if not message and form is not None and len(form) <= 3 * hints.MAX_HINT_TERMS:
-        uses_coef = bool(to_sympy(p.node, ctx.table).free_symbols & set(ctx.ref.coefficients))
-        d = tidy(_in_vocabulary(ctx, canonical_expr(form, ctx.qs), uses_coef, spec))
-        message = hints.term_hint(d, tidy(_in_vocabulary(ctx, ref, uses_coef, spec)),
-                                  tidy(_in_vocabulary(ctx, yours, uses_coef, spec)), ctx.qs) or ""
+    if not message and form is not None and yours is not None and len(form) <= 3 * hints.MAX_HINT_TERMS \
+            and _form_terms(form) <= HINT_TERMS and not _has_sum_denominator(form):
+        f_yours, f_form = yours, form
+        message = ctx.symbolic(lambda: _symbolic_hint(ctx, spec, p, f_yours, ref, f_form), "")
     if not message and form is not None:
-        message = f"differs: yours - reference spans {len(form)} distinct products of s_i, c_i (too long to show)"
+        products = f"{len(form)} distinct products" if len(form) != 1 else "1 product"
+        message = (f"differs: yours - reference has {_form_terms(form)} terms in {products} of s_i, c_i "
+                   "(too long to show)")
+    if not message and numeric_why:
+        message = f"differs ({numeric_why})"
     if bad.any():
         j = int(np.nanargmax(np.where(np.isfinite(y), np.abs(y - r), np.inf)))
-        names = [str(s) for s in (ref.free_symbols | to_sympy(p.node, ctx.table).free_symbols)]
+        names = [str(s) for s in ref.free_symbols] + sorted(ctx.names_of(p.node))
         cex = f"at {ctx.sample_text(env, j, names)}: yours {hints.number(y[j])}, reference {hints.number(r[j])}"
     else:
+        assert yours is not None  # decided False symbolically
         cex = f"the difference is below the numeric tolerance at every sample; it is {hints.show(yours - ref, ctx.qs)}"
     return Finding(where, False, method, message, cex)
 
@@ -150,6 +200,22 @@ def _wrapped(x: NDArray) -> NDArray:
     return np.abs(np.remainder(x + np.pi, 2 * np.pi) - np.pi)
 
 
+def _dh_item(row: list[Parsed]) -> Node:
+    """A tree as large as the largest elements of A = Rz(theta) Tz(d) Tx(a) Rx(alpha), for the
+    size estimate of a DH row: a cos(theta) + cos(theta) sin(alpha) + d."""
+    a, alpha, d, theta = (p.node for p in row)
+    ct, sa = Call("cos", (theta,)), Call("sin", (alpha,))
+    return Sum(((1, Prod(((1, a), (1, ct)))), (1, Prod(((1, ct), (1, sa)))), (1, d)))
+
+
+def _canonical_all(exprs: Sequence[sp.Expr], qs: Sequence[sp.Symbol]) -> list[Any]:
+    return [canonical(e, qs) for e in exprs]
+
+
+def _short(text: str, limit: int = 200) -> str:
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 def check_dh(ctx: Context, spec: EntrySpec, rows: list[list[Parsed]]) -> EntryResult:
     """A DH table (a, alpha, d, theta per row, joint variable included) row by row through
     A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha); a row is right when its A_i is."""
@@ -157,19 +223,24 @@ def check_dh(ctx: Context, spec: EntrySpec, rows: list[list[Parsed]]) -> EntryRe
     names = ("a", "alpha", "d", "theta")
     findings = []
     for i, (ref_row, row) in enumerate(zip(ctx.ref.dh_rows(), rows)):
-        A_ref = dh_matrix(*ref_row)
-        A_you = dh_matrix(*(ctx.student(p, spec) for p in row))
         pv = [ctx.yours(p, env) for p in row]
         rv = [ctx.values(x, env) for x in ref_row]
         Av, Rv = _dh_numeric(*pv), _dh_numeric(*rv)
         tol = REL_TOL * (1.0 + float(np.max(np.abs(Rv))))
         bad = ~(np.abs(Av - Rv) <= tol)
-        forms = [canonical(A_you[a, b] - A_ref[a, b], ctx.qs) for a in range(3) for b in range(4)]
-        decided = None if any(f is None for f in forms) else not any(forms)
+        numeric_why = ctx.numeric_only([_dh_item(row)], spec)
+        decided: bool | None = None
+        if not numeric_why:
+            A_ref = dh_matrix(*ref_row)
+            A_you = dh_matrix(*(ctx.student(p, spec) for p in row))
+            diffs_sym = [A_you[a, b] - A_ref[a, b] for a in range(3) for b in range(4)]
+            forms = ctx.symbolic(partial(_canonical_all, diffs_sym, ctx.qs), None)
+            decided = None if forms is None or any(f is None for f in forms) else not any(forms)
+            numeric_why = ctx.budget_note() if forms is None else ""
         ok = decided if decided is not None else not bad.any()
         method = SYMBOLIC if decided is not None else NUMERIC
         if ok:
-            findings.append(Finding(f"row {i + 1}", True, method))
+            findings.append(Finding(f"row {i + 1}", True, method, numeric_why))
             continue
         diffs = []
         if np.all(np.abs(pv[0] - rv[2]) <= tol) and np.all(np.abs(pv[2] - rv[0]) <= tol) \
@@ -178,10 +249,13 @@ def check_dh(ctx: Context, spec: EntrySpec, rows: list[list[Parsed]]) -> EntryRe
         for k, name in enumerate(names):
             delta = _wrapped(pv[k] - rv[k]) if name in ("alpha", "theta") else np.abs(pv[k] - rv[k])
             if np.any(delta > tol):
-                diffs.append(f"{name} is {hints.show(ctx.student(row[k], spec), ctx.qs)}, "
+                diffs.append(f"{name} is {_short(hints.show(ctx.student(row[k], spec), ctx.qs))}, "
                              f"expected {hints.show(ref_row[k], ctx.qs)}")
+        if numeric_why:
+            diffs.append(numeric_why)
         j = int(np.argmax(np.max(np.abs(Av - Rv), axis=(0, 1))))
-        used = [str(s) for x in (*ref_row, *(ctx.student(p, spec) for p in row)) for s in x.free_symbols]
+        used = [str(s) for x in ref_row for s in x.free_symbols] + sorted(set().union(*(ctx.names_of(p.node)
+                                                                                       for p in row)))
         gap = hints.number(float(np.max(np.abs(Av - Rv)[..., j])))
         cex = f"A_{i + 1} differs by {gap} at {ctx.sample_text(env, j, used)}"
         findings.append(Finding(f"row {i + 1}", False, method, "; ".join(diffs), cex))
@@ -203,43 +277,56 @@ def check_factorisation(ctx: Context, spec: EntrySpec, value: list[list[Parsed]]
     Bdv = np.stack([np.stack([ctx.values(Bdot[i, j], env) for j in range(n)]) for i in range(n)])
     tol = REL_TOL * (1.0 + float(np.max(np.abs(Bdv))) + float(np.max(np.abs(cv))))
     findings = []
+    yours_names = sorted(set().union(*(ctx.names_of(p.node) for row in value for p in row)))
+    # the symbolic decisions (canonical forms of S qd - c and N + N^T), within the budget
+    numeric_why = ctx.numeric_only([p.node for row in value for p in row], spec)
+    fs: list[Any] | None = None
+    fn: list[Any] | None = None
+    if not numeric_why:
+        Sqd = S_you * ctx.ref.qd
+        N = Bdot - 2 * S_you
+        fs = ctx.symbolic(partial(_canonical_all, [Sqd[i] - c_ref[i, 0] for i in range(n)], ctx.qs), None)
+        fn = ctx.symbolic(partial(_canonical_all, [N[i, j] + N[j, i] for i in range(n) for j in range(i, n)],
+                                  ctx.qs), None)
+        numeric_why = ctx.budget_note() if fs is None or fn is None else ""
     # 1. S qd = c
-    Sqd = S_you * ctx.ref.qd
-    fs = [canonical(Sqd[i] - c_ref[i, 0], ctx.qs) for i in range(n)]
     res = np.einsum("ijn,jn->in", Sv, qd) - cv
-    decided = None if any(f is None for f in fs) else not any(fs)
+    decided = None if fs is None or any(f is None for f in fs) else not any(fs)
     ok1 = decided if decided is not None else bool(np.all(np.abs(res) <= tol))
     m1 = SYMBOLIC if decided is not None else NUMERIC
+    note1 = numeric_why if decided is None else ""
     if ok1:
-        findings.append(Finding("S qd = c(q, qd)", True, m1))
+        findings.append(Finding("S qd = c(q, qd)", True, m1, note1))
     else:
         i, j = np.unravel_index(int(np.nanargmax(np.abs(res))), res.shape)
-        names = [str(s) for s in (*S_you.free_symbols, *c_ref.free_symbols)]
-        findings.append(Finding("S qd = c(q, qd)", False, m1, f"(S qd)[{i + 1}] differs from c[{i + 1}]",
+        names = yours_names + [str(s) for s in c_ref.free_symbols]
+        findings.append(Finding("S qd = c(q, qd)", False, m1, f"(S qd)[{i + 1}] differs from c[{i + 1}]"
+                                + (f" ({note1})" if note1 else ""),
                                 f"at {ctx.sample_text(env, int(j), names)}: (S qd)[{i + 1}] = "
                                 f"{hints.number(res[i, j] + cv[i, j])}, c[{i + 1}] = {hints.number(cv[i, j])}"))
     # 2. N = B-dot - 2 S skew-symmetric?
-    N = Bdot - 2 * S_you
-    fn = [canonical(N[i, j] + N[j, i], ctx.qs) for i in range(n) for j in range(i, n)]
     Nv = Bdv - 2 * Sv
     sym = Nv + np.swapaxes(Nv, 0, 1)
-    decided = None if any(f is None for f in fn) else not any(fn)
+    decided = None if fn is None or any(f is None for f in fn) else not any(fn)
     skew = decided if decided is not None else bool(np.all(np.abs(sym) <= tol))
     m2 = SYMBOLIC if decided is not None else NUMERIC
+    note2 = numeric_why if decided is None else ""
     want = bool(spec.skew)
     where = "B-dot - 2S skew-symmetric" if want else "B-dot - 2S not skew-symmetric"
     if skew == want:
-        findings.append(Finding(where, True, m2))
+        findings.append(Finding(where, True, m2, note2))
     elif want:
         i, j, k = np.unravel_index(int(np.argmax(np.abs(sym))), sym.shape)
-        names = [str(s) for s in (*S_you.free_symbols, *Bdot.free_symbols)]
+        names = yours_names + [str(s) for s in Bdot.free_symbols]
         what = (f"N[{i + 1},{i + 1}] = {hints.number(sym[i, j, k] / 2)} (not 0)" if i == j else
                 f"N[{i + 1},{j + 1}] + N[{j + 1},{i + 1}] = {hints.number(sym[i, j, k])}")
-        findings.append(Finding(where, False, m2, "N = B-dot - 2S is not skew-symmetric",
+        findings.append(Finding(where, False, m2, "N = B-dot - 2S is not skew-symmetric"
+                                + (f" ({note2})" if note2 else ""),
                                 f"at {ctx.sample_text(env, int(k), names)}: {what}"))
     else:
         findings.append(Finding(where, False, m2, "N = B-dot - 2S is skew-symmetric: this factorisation does "
                                 "satisfy the property (the entry asks for one that does not)",
-                                "N + N^T = 0 identically"))
+                                "N + N^T = 0 identically" if decided is not None else
+                                "N + N^T is below the numeric tolerance at every sample"))
     verdict = CORRECT if all(f.ok for f in findings) else WRONG
     return EntryResult(spec.key, spec.title, spec.kind, verdict, method_of(findings), findings)

@@ -55,6 +55,7 @@ from fractions import Fraction
 from typing import TypeVar
 
 from refmodel.errors import RobocheckError
+from refmodel.file_reading import brief
 
 MAX_CHARS = 20_000
 MAX_DEPTH = 50
@@ -64,6 +65,7 @@ MAX_EXPONENT = 12
 MAX_TERMS = 100_000
 MAX_DEGREE = 100
 MAX_BITS = 10_000
+MAX_NAME = 40
 
 FUNCTIONS: dict[str, int] = {
     "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
@@ -95,11 +97,24 @@ class ParseError(ValueError):
 class Size:
     """Upper estimates of the expanded form: number of terms, total degree, bits of the
     largest numeric coefficient. Products multiply terms and add degrees and bits; a power
-    a^k has at most C(t + k - 1, k) terms (monomials of degree k in t terms)."""
+    a^k has at most C(t + k - 1, k) terms (monomials of degree k in t terms).
+
+    Filled in by :mod:`cases.exercises.budget` only (the parser counts a quotient's terms as a
+    product's and a function call as one term): ``denominator``, the terms of the denominator
+    over a common denominator (1 for a polynomial); ``inner``, the terms of the arguments of
+    functions, which SymPy's ``expand`` expands too."""
 
     terms: int = 1
     degree: int = 0
     bits: int = 0
+    denominator: int = 1
+    inner: int = 0
+
+    @property
+    def cost(self) -> int:
+        """Terms of numerator, denominator and function arguments: the measure of the
+        symbolic work of expanding the expression."""
+        return self.terms + (self.denominator if self.denominator > 1 else 0) + self.inner
 
 
 @dataclass(frozen=True)
@@ -181,6 +196,7 @@ class Namespace:
     joint_vars: bool = True
     parameters: tuple[str, ...] = ()
     derived: dict[str, Size] = field(default_factory=dict)
+    pending: frozenset[str] = frozenset()  # definitions not yet read (named in the error of a cycle)
 
     def variables(self) -> list[str]:
         if not self.joint_vars:
@@ -209,12 +225,15 @@ class Namespace:
 
 def check_name(name: str, what: str) -> None:
     """Raise ParseError unless ``name`` may be declared as a parameter or definition."""
+    shown = repr(brief(name, 40))
     if not _NAME.match(name):
-        raise ParseError(f"{what} name {name!r} must be a letter followed by letters, digits or '_'")
+        raise ParseError(f"{what} name {shown} must be a letter followed by letters, digits or '_'")
+    if len(name) > MAX_NAME:
+        raise ParseError(f"{what} name {shown} is longer than {MAX_NAME} characters")
     if "__" in name or keyword.iskeyword(name) or name in FUNCTIONS or name in CONSTANTS:
-        raise ParseError(f"{what} name {name!r} is reserved")
+        raise ParseError(f"{what} name {shown} is reserved")
     if _SHORTHAND.match(name) or re.match(r"^qd?\d+$", name):
-        raise ParseError(f"{what} name {name!r} clashes with the joint variables or the shorthand c1, s12, ...")
+        raise ParseError(f"{what} name {shown} clashes with the joint variables or the shorthand c1, s12, ...")
 
 
 # --------------------------------------------------------------------------- tokenizer
@@ -306,6 +325,11 @@ def _checked(size: Size) -> Size:
     if size.bits > MAX_BITS:
         raise ParseError(f"numbers too large: about {size.bits} bits (limit {MAX_BITS})")
     return size
+
+
+def power_terms(terms: int, m: int) -> int:
+    """Terms of (x_1 + ... + x_t)^m expanded: the C(t + m - 1, m) monomials of degree m."""
+    return math.comb(terms + m - 1, m) if m > 0 else 1
 
 
 def _bits(v: Fraction) -> int:
@@ -459,7 +483,7 @@ class _Parser:
         if k.denominator != 1:  # roots are not expanded
             return _Item(Pow(base.node, k), self.check(Size(1, max(1, b.degree), b.bits), op))
         m = abs(k.numerator)
-        terms = math.comb(b.terms + m - 1, m) if b.terms <= 10 * MAX_TERMS else b.terms * MAX_TERMS
+        terms = power_terms(b.terms, m)
         bits = m * b.bits + int(m * math.log2(max(b.terms, 1))) + 1
         return _Item(Pow(base.node, k), self.check(Size(terms, m * b.degree, bits), op))
 
@@ -485,12 +509,13 @@ class _Parser:
     def name(self) -> _Item:
         t = self.advance()
         name = t.text
+        shown = repr(brief(name, 40))
         if name.startswith("_") or "__" in name:
-            raise self.fail(f"name {name!r}: names starting with '_' or containing '__' (dunders) are not allowed", t)
+            raise self.fail(f"name {shown}: names starting with '_' or containing '__' (dunders) are not allowed", t)
         if keyword.iskeyword(name) or keyword.issoftkeyword(name) or name in _PYTHON:
-            raise self.fail(f"{name!r} is Python, not part of an answer (answers are expressions only)", t)
+            raise self.fail(f"{shown} is Python, not part of an answer (answers are expressions only)", t)
         if self.tok.text == ".":
-            raise self.fail(f"attribute access ('{name}.') is not allowed")
+            raise self.fail(f"attribute access ('{brief(name, 40)}.') is not allowed")
         if name in FUNCTIONS:
             return self.call(t)
         if name in self.known:
@@ -505,8 +530,11 @@ class _Parser:
                 arg = Sum(tuple((1, Sym(f"q{j}")) for j in idx))
             return _Item(Call(func, (arg,)), Size(2 ** (len(idx) - 1), len(idx), 0))
         if self.tok.text == "(":
-            raise self.fail(f"unknown function {name!r} (allowed: {', '.join(FUNCTIONS)})", t)
-        raise self.fail(f"unknown name {name!r}{_split_hint(name, self.ns)} (allowed: {self.ns.describe()})", t)
+            raise self.fail(f"unknown function {shown} (allowed: {', '.join(FUNCTIONS)})", t)
+        if name in self.ns.pending:
+            raise self.fail(f"{shown} is this definition or a later one: a definition may use only the definitions "
+                            "above it (no cycles)", t)
+        raise self.fail(f"unknown name {shown}{_split_hint(name, self.ns)} (allowed: {self.ns.describe()})", t)
 
     def call(self, t: Token) -> _Item:
         func = t.text
@@ -580,6 +608,8 @@ class _Parser:
 
 def _split_hint(name: str, ns: Namespace) -> str:
     """' (did you mean 'a2 c2'?)' when an unknown name is a run of known names."""
+    if len(name) > 40:
+        return ""
     known = ns.known()
     parts: list[str] = []
     rest = name
@@ -643,14 +673,18 @@ def parse_definitions(items: Mapping[str, object], ns: Namespace, *, limit: int 
     if len(items) > limit:
         raise ParseError(f"{len(items)} definitions (limit {limit})")
     out: dict[str, Parsed] = {}
-    for name, text in items.items():
+    names = list(items)
+    for k, (name, text) in enumerate(items.items()):
         try:
             check_name(name, "definition")
             if name in ns.known():
                 raise ParseError(f"definition {name!r} would shadow a name of the exercise")
+            ns.pending = frozenset(names[k:])
             parsed = parse_expression(text, ns)
         except ParseError as e:
-            raise ParseError(f"{name}: {e}") from None
+            raise ParseError(f"{brief(name, 40)}: {e}") from None
+        finally:
+            ns.pending = frozenset()
         ns.derived[name] = parsed.size
         out[name] = parsed
     return out

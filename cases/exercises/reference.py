@@ -35,6 +35,7 @@ from cases.exercises.loading import EntrySpec, Exercise, ExerciseError, entry_sh
 from cases.exercises.parser import Parsed
 from cases.exercises.trig_canonical import canonical, canonical_expr
 from refmodel import symbolic as rs
+from refmodel.file_reading import brief
 from refmodel.robot import JointKind, Robot
 
 
@@ -187,9 +188,9 @@ class Reference:
         if spec.space == "coefficients":
             try:
                 M = M.applyfunc(lambda e: rs.regroup_expr(self.reduced(e), self.coefficients))
-            except ValueError as err:
+            except (ValueError, sp.PolynomialError) as err:
                 raise ExerciseError(str(self.ex.path), f"entries.{spec.key}",
-                                    f"cannot rewrite in coefficients: {err}") from None
+                                    f"cannot rewrite in coefficients: {brief(err, 160)}") from None
         if spec.subs:
             M = M.xreplace({self.symbols[k]: self.sym(v) for k, v in spec.subs.items()})
         return M

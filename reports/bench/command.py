@@ -2,13 +2,14 @@
 
 A command module of :data:`reports.cli.PLUGIN_COMMANDS` (``HELP``, ``add_arguments``,
 ``main``); the sections are :mod:`reports.bench` and its modules, imported in ``main``.
-Exit code 0 whatever the verdicts (``--strict``: 1 when a target fails).
+Exit code 0 whatever the verdicts (``--strict``: 1 when a target fails); 2 for bad options
+(:func:`check_options`, before any section runs: a size or repetition count below 1, sizes
+that would not fit in memory (:mod:`reports.budget`), a ``--json`` path that cannot be written).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
@@ -149,6 +150,40 @@ def _load() -> str:
         return "unknown"
 
 
+#: The size options and what they count.
+SIZES = {"n_batch": "--n-batch", "repeat": "--repeat", "n_single": "--n-single", "n_run": "--n-run",
+         "n_memory": "--n-memory"}
+
+
+def check_options(args: argparse.Namespace, cfg: dict[str, Any]) -> None:
+    """Refuse bad options before any section runs (exit code 2): a given size or repetition
+    count below 1, sizes whose sections would not fit in memory, an unwritable ``--json``."""
+    from refmodel.errors import RobocheckError
+    from reports.budget import check_run
+    from reports.crosscheck import ALL_QUANTITIES
+    from reports.run import default_engines
+
+    for key, option in SIZES.items():
+        value = getattr(args, key, None)
+        if value is not None and value < 1:
+            raise RobocheckError(f"{option}: must be >= 1, got {value}")
+    engines = default_engines()
+    # the per-configuration sections keep one subject's values of the largest chain (n = 32)
+    check_run([("random DH chain", 32)], cfg["n_batch"], ("fk", "J", "M", "C", "g", "bias", "tau"), (), 1,
+              "--n-batch")
+    if args.n_run is not None or args.n_batch is not None:  # the end-to-end run (n_run defaults to n_batch)
+        check_run([("panda", 7)], cfg["n_run"], ALL_QUANTITIES, engines, 2, "--n-run" if args.n_run else "--n-batch")
+    if args.n_memory is not None:  # the default is the documented figure; its fresh process reports a failure
+        check_run([("panda", 7)], cfg["n_memory"], ALL_QUANTITIES, engines, 1, "--n-memory")
+    if args.json:
+        target = Path(args.json)
+        if target.is_dir():
+            raise RobocheckError(f"{target}: --json: is a folder, not a file")
+        parent = target.parent
+        if not parent.is_dir():
+            raise RobocheckError(f"{target}: --json: {parent} is not a folder")
+
+
 def main(args: argparse.Namespace) -> int:
     """Run every section, print its table, and the targets; the exit code."""
     from reports.bench.end_to_end import end_to_end_section
@@ -165,6 +200,7 @@ def main(args: argparse.Namespace) -> int:
         "n_run": args.n_run or (30 if quick else n_batch),
         "n_memory": args.n_memory or (1000 if quick else 100_000),
     }
+    check_options(args, cfg)
     env = environment()
     print("robocheck bench" + (" --quick (smoke run: sizes too small for meaningful figures)" if quick else ""))
     print("  " + ", ".join(f"{k} {v}" for k, v in env.items()))
@@ -186,9 +222,11 @@ def main(args: argparse.Namespace) -> int:
     print(f"bench took {time.perf_counter() - t0:.0f} s; load average at the start {env['load average']}, "
           f"at the end {_load()} (on {os.cpu_count()} CPUs; a load above that means shared CPUs and slower figures)")
     if args.json:
-        Path(args.json).write_text(json.dumps({"config": cfg, "environment": env, "panda": panda,
-                                               "chains": {str(k): v for k, v in chains.items()},
-                                               "exponents": exps, "run": run, "memory": mem,
-                                               "targets": [list(r) for r in results]}, indent=2))
+        from reports.parts import finite_json_text
+
+        Path(args.json).write_text(finite_json_text({"config": cfg, "environment": env, "panda": panda,
+                                                     "chains": {str(k): v for k, v in chains.items()},
+                                                     "exponents": exps, "run": run, "memory": mem,
+                                                     "targets": [list(r) for r in results]}))
     failed = any(ok is False for _, _, ok in results)
     return 1 if failed and args.strict else 0
