@@ -32,7 +32,7 @@ def parse_toml(file: str, data: bytes | str, error: Callable[[str, str, str], E]
     recursive parser of :mod:`tomllib` runs out of stack: robocheck's files nest a few)."""
     if isinstance(data, bytes):
         try:
-            text = data.decode("utf-8")
+            text = data.decode("utf-8-sig")  # a byte order mark, as some editors write, is allowed
         except UnicodeDecodeError as e:
             raise error(file, "file", f"not UTF-8 text (byte {e.start} is {data[e.start:e.start + 1]!r}): "
                                       "TOML files are UTF-8") from None
@@ -44,7 +44,7 @@ def parse_toml(file: str, data: bytes | str, error: Callable[[str, str, str], E]
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
-        raise error(file, "toml", f"not valid TOML: {e}") from None
+        raise error(file, "toml", f"not valid TOML: {brief(e, 200)}") from None
     except RecursionError:
         raise error(file, "toml", "arrays or inline tables nested too deeply to read (hundreds of levels; "
                                   "robocheck's TOML files nest them a few levels at most)") from None

@@ -150,18 +150,11 @@ def cmd_cases(args: argparse.Namespace) -> int:
 
 
 def _names(option: str, text: str | None) -> list[str] | None:
-    """The comma-separated names of ``option``: None when not given; an empty list or name is a usage error."""
-    from reports.vectors import UsageError
+    """The comma-separated names of ``option``: None when not given; an empty list or name is a
+    usage error (names given twice: the run's settings say, knowing which paths are one file)."""
+    from reports.eval_command import parse_names
 
-    if text is None:
-        return None
-    names = [t.strip() for t in text.split(",")]
-    if not any(names):
-        raise UsageError(f"{option}: empty list")
-    for i, name in enumerate(names):
-        if not name:
-            raise UsageError(f"{option}[{i}]: empty name in {text!r}")
-    return names
+    return parse_names(option, text, None, unique=False)
 
 
 def run_robots(args: argparse.Namespace) -> list[str] | None:

@@ -40,21 +40,21 @@ DEFAULT_QUANTITIES = ("fk", "J")
 _NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?|[+-]?(inf|infinity|nan)", re.IGNORECASE)
 
 
-def parse_names(option: str, text: str | None, known: tuple[str, ...] | dict[str, Any],
-                what: str = "quantity") -> list[str] | None:
-    """The comma-separated names of ``option`` (None when not given); an empty list, an unknown
-    name or a name given twice is a usage error."""
+def parse_names(option: str, text: str | None, known: tuple[str, ...] | dict[str, Any] | None,
+                what: str = "quantity", unique: bool = True) -> list[str] | None:
+    """The comma-separated names of ``option`` (None when not given); an empty list or name, a
+    name not in ``known`` (when given) or, with ``unique``, a name given twice is a usage error."""
     if text is None:
         return None
     names = [t.strip() for t in text.split(",")]
     if not any(names):
-        raise UsageError(f"{option}: empty list (give at least one of: {', '.join(known)})")
+        raise UsageError(f"{option}: empty list" + (f" (give at least one of: {', '.join(known)})" if known else ""))
     for i, name in enumerate(names):
         if not name:
             raise UsageError(f"{option}[{i}]: empty name in {text!r}")
-        if name not in known:
+        if known is not None and name not in known:
             raise UsageError(f"{option}: unknown {what} {name!r} (known: {', '.join(known)})")
-        if name in names[:i]:
+        if unique and name in names[:i]:
             raise UsageError(f"{option}: {name!r} given twice")
     return names
 

@@ -231,7 +231,7 @@ CATALOGUE = {
     "wrong_exercise": ("dynamics_deluca_2r", "exercise: this answer is for 'stanford_m11'"),
     "wrong_shape": ("dynamics_deluca_2r", "answer.B: expected a 2 x 2 matrix"),
     "huge_matrix_inline": ("dynamics_deluca_2r", "answer.B: matrix larger than 12 x 12"),
-    "invalid_toml": ("dynamics_deluca_2r", "file: not valid TOML"),
+    "invalid_toml": ("dynamics_deluca_2r", "toml: not valid TOML"),
     "brackets_in_string": ("dynamics_deluca_2r", "answer.C[1,1]: brackets are not part of expressions"),
 }
 
@@ -251,7 +251,7 @@ def _generated(tmp: Path) -> dict[str, tuple[Path, str, str]]:
     put("deep_parentheses", head + b'B = [["' + b"(" * 5000 + b"q1" + b")" * 5000 + b'", "0"], ["0", "0"]]\n',
         "dynamics_deluca_2r", "answer.B[1,1]: nesting deeper than 50 levels")
     put("deep_toml_arrays", head + b"B = " + b"[" * 100_000 + b"]" * 100_000 + b"\n",
-        "dynamics_deluca_2r", "file: not valid TOML: nested too deeply")
+        "dynamics_deluca_2r", "toml: arrays or inline tables nested too deeply")
     put("huge_file", head + b"# " + b"x" * 300_000 + b"\n", "dynamics_deluca_2r",
         "is more than an answer file may have")
     put("binary", b"\x89PNG\r\n\x1a\n\xff\xfe\x00\x00garbage", "dynamics_deluca_2r", "file: not UTF-8 text")

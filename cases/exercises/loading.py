@@ -45,15 +45,14 @@ UTF-8 file of at most :data:`MAX_FILE_BYTES`, no dotted key of more than
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from cases.exercises.parser import AnswerError, Namespace, Parsed, ParseError, check_name, parse_expression
 from refmodel.errors import RobocheckError
-from refmodel.file_reading import brief, read_regular_file
-from refmodel.toml_fields import FieldReader, check_dotted_keys
+from refmodel.file_reading import read_regular_file
+from refmodel.toml_fields import FieldReader, parse_toml
 
 EXERCISES_DIR = Path(__file__).parent
 ANSWERS_DIR = EXERCISES_DIR / "answers"
@@ -164,24 +163,12 @@ class Exercise:
 def read_toml(path: Path, error: type[AnswerError]) -> dict[str, Any]:
     """The parsed TOML of an exercise or answer file: a regular file (not a directory, a pipe
     or a device such as /dev/zero, which would hang or fill the memory) of at most
-    MAX_FILE_BYTES UTF-8 bytes (a UTF-8 byte order mark is allowed), never read beyond that."""
+    MAX_FILE_BYTES UTF-8 bytes (a UTF-8 byte order mark is allowed), never read beyond that, and
+    then valid TOML (:func:`refmodel.toml_fields.parse_toml`, as robot files)."""
     name = str(path)
     what = "an answer file" if error is AnswerError else "an exercise file"
     raw = read_regular_file(name, path, limit=MAX_FILE_BYTES, what=what, error=error)
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as e:
-        raise error(name, "file", f"not UTF-8 text (byte {e.start} is {raw[e.start:e.start + 1]!r}): "
-                                  "save it as UTF-8") from None
-    if not text.strip():
-        raise error(name, "file", f"empty file (expected {what.split()[1]} in TOML)")
-    check_dotted_keys(name, text, error, "file")
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise error(name, "file", f"not valid TOML: {brief(e, 200)}") from None
-    except RecursionError:
-        raise error(name, "file", "not valid TOML: nested too deeply") from None
+    return parse_toml(name, raw, error)
 
 
 class ExpressionFields(FieldReader[AnswerError]):
