@@ -75,7 +75,6 @@ sites, contacts, assets and keyframes do not enter the reference and are ignored
 
 from __future__ import annotations
 
-import re
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -101,9 +100,8 @@ from refmodel.validation import (
     check_mass,
     check_nonnegative,
 )
-from refmodel.xml_files import local_name, read_root
+from refmodel.xml_files import local_name, parse_number, read_root
 
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
 _ORIENTATIONS = ("quat", "axisangle", "xyaxes", "zaxis", "euler")
 _UNSUPPORTED_TAGS = {
     "include": "<include> is not supported (write the included file into this one)",
@@ -172,12 +170,10 @@ class _Reader:
     # -- numbers -------------------------------------------------------------------
 
     def number(self, text: str, field: str) -> float:
-        t = text.strip()
-        if _NUMBER.fullmatch(t):
-            value = float(t)
-            if np.isfinite(value):
-                return value
-        raise self.error(field, f"could not parse '{brief(t)}' as a finite number")
+        try:
+            return parse_number(text)
+        except ValueError as e:
+            raise self.error(field, str(e)) from None
 
     def numbers(self, text: str, field: str, n: int) -> np.ndarray:
         parts = text.split()

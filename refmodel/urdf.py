@@ -66,7 +66,6 @@ Loading is linear in the size of the file (a 10,000-joint chain: reports/bench/l
 from __future__ import annotations
 
 import contextlib
-import re
 import site
 import sys
 import sysconfig
@@ -91,12 +90,10 @@ from refmodel.validation import (
     check_magnitude,
     check_mass,
 )
-from refmodel.xml_files import local_name, read_root
+from refmodel.xml_files import local_name, parse_number, read_root
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _MOVING = ("revolute", "continuous", "prismatic")
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 
 
 # ---------------------------------------------------------------------------- axis
@@ -189,16 +186,10 @@ class _Parser:
         return value
 
     def number(self, text: str, field: str) -> float:
-        t = text.strip()
-        if _NUMBER.fullmatch(t):
-            value = float(t)
-            if np.isfinite(value):
-                return value
-            raise self.error(field, f"non-finite value '{brief(t)}' (overflows a double)")
-        if _NONFINITE.fullmatch(t):
-            raise self.error(field, f"non-finite value '{brief(t)}'")
-        hint = " (unexpanded xacro?)" if "$" in t else ""
-        raise self.error(field, f"could not parse '{brief(t)}' as a number{hint}")
+        try:
+            return parse_number(text)
+        except ValueError as e:
+            raise self.error(field, str(e)) from None
 
     def vector(self, text: str, field: str, n: int = 3) -> np.ndarray:
         parts = text.split()

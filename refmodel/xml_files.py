@@ -10,11 +10,31 @@ recursive (the readers walk the tree without recursion too).
 
 from __future__ import annotations
 
+import math
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from refmodel.errors import RobotFileError
-from refmodel.file_reading import read_robot_bytes
+from refmodel.file_reading import brief, read_robot_bytes
+
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NONFINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
+
+
+def parse_number(text: str) -> float:
+    """The finite number an XML attribute writes (a decimal literal: no hex, no underscores);
+    ``ValueError`` with the problem otherwise (non-finite, overflowing, not a number)."""
+    t = text.strip()
+    if _NUMBER.fullmatch(t):
+        value = float(t)
+        if math.isfinite(value):
+            return value
+        raise ValueError(f"non-finite value '{brief(t)}' (overflows a double)")
+    if _NONFINITE.fullmatch(t):
+        raise ValueError(f"non-finite value '{brief(t)}'")
+    hint = " (unexpanded xacro?)" if "$" in t else ""
+    raise ValueError(f"could not parse '{brief(t)}' as a number{hint}")
 
 
 def local_name(tag: object) -> str:

@@ -463,7 +463,7 @@ CORPUS: list[BadInput] = [
     eval_case("mjcf_two_orientations", "arm.xml", arm_mjcf(b1='pos="0 0 0.1" quat="1 0 0 0" euler="0 0 0"'),
               ("arm.xml: body[b1].euler: several orientations given",)),
     eval_case("mjcf_nan_pos", "arm.xml", arm_mjcf(b1='pos="0 nan 0.1"'),
-              ("arm.xml: body[b1].pos: could not parse 'nan' as a finite number",)),
+              ("arm.xml: body[b1].pos: non-finite value 'nan'",)),
     eval_case("mjcf_pos_1e300", "arm.xml", arm_mjcf(b1='pos="0 0 1e300"'),
               (f"arm.xml: body[b1].pos: 1e+300 m {RANGE} of a length",)),
     eval_case("mjcf_euler_degrees_1e300", "arm.xml", arm_mjcf(b1='pos="0 0 0.1" euler="0 1e300 0"', compiler=""),
