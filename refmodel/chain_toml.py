@@ -73,18 +73,25 @@ def read_transform(r: FieldReader[RobotFileError], raw: Any, field: str) -> np.n
     return T
 
 
-def parse_chain(r: FieldReader[RobotFileError], data: dict[str, Any],
-                link_data: Any, allow_massless: bool) -> Robot:
-    """A :class:`Robot` from the data of a ``chain`` file. ``link_data(r, table, field,
-    massless_ok)`` reads a link's inertial data, limits, friction and rotor as a DH file's
-    (:func:`refmodel.robot_toml.link_fields`)."""
-    r.table(data, "", CHAIN_TOP_KEYS)
+def kinematics_only_and_links(r: FieldReader[RobotFileError], data: dict[str, Any]) -> tuple[bool, list[Any]]:
+    """The ``kinematics_only`` flag (default false) and the non-empty ``[[links]]`` list of a
+    robot TOML file (DH, MDH or chain)."""
     ko = data.get("kinematics_only", False)
     if not isinstance(ko, bool):
         raise r.fail("kinematics_only", f"expected true or false, got {ko!r}")
     links = data.get("links")
     if not isinstance(links, list) or not links:
         raise r.fail("links", "expected at least one [[links]] table")
+    return ko, links
+
+
+def parse_chain(r: FieldReader[RobotFileError], data: dict[str, Any],
+                link_data: Any, allow_massless: bool) -> Robot:
+    """A :class:`Robot` from the data of a ``chain`` file. ``link_data(r, table, field,
+    massless_ok)`` reads a link's inertial data, limits, friction and rotor as a DH file's
+    (:func:`refmodel.robot_toml.link_fields`)."""
+    r.table(data, "", CHAIN_TOP_KEYS)
+    ko, links = kinematics_only_and_links(r, data)
     joints, bodies = [], []
     for i, raw in enumerate(links):
         f = f"links[{i}]"

@@ -44,7 +44,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from refmodel.chain_toml import chain_to_dict, joint_fields, parse_chain
+from refmodel.chain_toml import chain_to_dict, joint_fields, kinematics_only_and_links, parse_chain
 from refmodel.errors import RobotFileError
 from refmodel.file_reading import read_robot_bytes
 from refmodel.robot import DHRow, Inertial, LinkSpec, Robot, Rotor, robot_from_dh
@@ -147,12 +147,7 @@ def parse_robot(data: dict[str, Any], file: str = "<robot>", *, allow_massless: 
         raise r.fail("convention", f"unknown convention {convention!r} (expected 'dh', 'mdh' or 'chain')")
     gravity = cast(tuple[float, float, float], r.vector(data, "gravity", "", 3, (0.0, 0.0, -9.81)))
     check_magnitude(file, "gravity", gravity, "gravity")
-    ko = data.get("kinematics_only", False)
-    if not isinstance(ko, bool):
-        raise r.fail("kinematics_only", f"expected true or false, got {ko!r}")
-    links = data.get("links")
-    if not isinstance(links, list) or not links:
-        raise r.fail("links", "expected at least one [[links]] table")
+    ko, links = kinematics_only_and_links(r, data)
     parsed = [_link(r, raw, i, ko or allow_massless) for i, raw in enumerate(links)]
     return robot_from_dh(
         name,
