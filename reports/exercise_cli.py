@@ -4,12 +4,14 @@ Sub-commands::
 
     robocheck exercise list                             # bundled exercises
     robocheck exercise show EXERCISE                    # the task, the entries, an answer skeleton
-    robocheck exercise check EXERCISE ANSWER [--html OUT.html] [--json] [--seed N] [--samples N]
+    robocheck exercise check EXERCISE ANSWER [--html OUT.html] [--json] [--show-parsed] [--seed N] [--samples N]
+    robocheck exercise grade FOLDER [--out DIR] [--exercise EX ...] [--mode practice|exam] ...
     robocheck exercise derive ROBOT --quantity B|C|g|T|U|J|fk [--latex] [--coefficients]
 
 EXERCISE is a bundled exercise name (``cases/exercises/*.toml``) or a path; ROBOT a bundled
 robot, a robot file or an exercise (its symbolic model; ``--coefficients`` rewrites in its
-dynamic coefficients). Exit codes of ``check``: 0 every entry correct, 1 some entry wrong or
+dynamic coefficients). ``grade`` grades a class folder (:mod:`reports.grade_command`).
+Exit codes of ``check``: 0 every entry correct, 1 some entry wrong or
 missing, 2 malformed or hostile answer / bad input (one line naming the file and field).
 Heavy imports (SymPy, numpy) happen inside :func:`main` only, so hostile answers are
 rejected quickly.
@@ -38,6 +40,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ck.add_argument("--json", action="store_true", help="print the verdicts as JSON instead of text")
     ck.add_argument("--seed", type=int, default=0, help="random seed of the samples (default 0)")
     ck.add_argument("--samples", type=int, default=24, help="random samples per entry (default 24)")
+    ck.add_argument("--show-parsed", action="store_true",
+                    help="first print how each expression was read (explicit operators and parentheses)")
+    from reports import grade_command
+
+    grade_command.add_arguments(sub)
     dv = sub.add_parser("derive", help="print the reference closed form of a quantity")
     dv.add_argument("robot", help="bundled robot, robot file, or exercise (its symbolic model)")
     dv.add_argument("--quantity", required=True, choices=("B", "C", "g", "T", "U", "J", "fk"),
@@ -115,10 +122,19 @@ def _check(args: argparse.Namespace) -> int:
     answer = load_answer(args.answer, ex)  # parsed and validated before any SymPy work
 
     from cases.exercises.checking import check_answer, format_result
+    from cases.exercises.echo import answer_lines
 
+    parsed = answer_lines(answer) if args.show_parsed else []
+    if parsed and not args.json:
+        print("as read:")
+        for line in parsed:
+            print(f"  {line}")
     result = check_answer(answer, seed=args.seed, samples=args.samples)
     if args.json:
-        print(json.dumps(result_dict(result), indent=2))
+        data = result_dict(result)
+        if args.show_parsed:
+            data["parsed"] = parsed
+        print(json.dumps(data, indent=2, allow_nan=False))
     else:
         print(format_result(result))
     if args.html:
@@ -159,6 +175,10 @@ def main(args: argparse.Namespace) -> int:
             return _show(args.exercise)
         if args.exercise_command == "check":
             return _check(args)
+        if args.exercise_command == "grade":
+            from reports import grade_command
+
+            return grade_command.main(args)
         return _derive(args)
     except (RecursionError, MemoryError) as e:
         raise RobocheckError(f"input too complex to process ({type(e).__name__})") from None

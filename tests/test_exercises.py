@@ -82,14 +82,14 @@ def test_bundled_correct_answer_passes(name):
 #: wrong answer -> {entry: piece of the hint (or None: any message)}; all other entries are correct
 WRONG_ANSWERS: dict[str, dict[str, str | None]] = {
     "dynamics_deluca_2r.wrong_sign": {"C": "opposite sign"},
-    "dynamics_deluca_2r.wrong_missing_term": {"B": "missing parallel-axis term d2**2*m2"},
-    "dynamics_deluca_2r.wrong_factor": {"B": "the term 2*a2*c2 is written a2*c2", "g": "differs by a factor 2"},
+    "dynamics_deluca_2r.wrong_missing_term": {"B": "missing parallel-axis term m2 d2^2"},
+    "dynamics_deluca_2r.wrong_factor": {"B": "the term 2 a2 c2 is written a2 c2", "g": "differs by a factor 2"},
     "dynamics_deluca_2r.wrong_transposed": {"C": "transposed"},
     "dh_fk_anthropomorphic.wrong_sign": {"dh": "alpha is -pi/2, expected pi/2", "T30": "opposite sign"},
-    "dh_fk_anthropomorphic.wrong_missing_term": {"T30": "missing term a2*s2"},
+    "dh_fk_anthropomorphic.wrong_missing_term": {"T30": "missing term a2 s2"},
     "dh_fk_anthropomorphic.wrong_swapped": {"dh": "a and d swapped", "T30": "rotation part is transposed"},
     "jacobian_planar_3r.wrong_sign": {"J": "opposite sign"},
-    "jacobian_planar_3r.wrong_missing_term": {"J": "missing term -a3*s123"},
+    "jacobian_planar_3r.wrong_missing_term": {"J": "missing term -a3 s123"},
     "jacobian_planar_3r.wrong_transposed": {"J": "transposed"},
     "jacobian_planar_3r.wrong_factor": {"J": "differs by a factor 2"},
     "ik_spherical_wrist.wrong_sign": {"solutions": "theta_6: off by pi"},
@@ -98,12 +98,12 @@ WRONG_ANSWERS: dict[str, dict[str, str | None]] = {
     "ik_spherical_wrist_numeric.wrong_sign": {"solutions": "theta_5: opposite sign"},
     "ik_spherical_wrist_numeric.wrong_missing": {"solutions": "missing a reference solution"},
     "ik_spherical_wrist_numeric.wrong_swapped": {"solutions": "theta_4 and theta_6 swapped"},
-    "stanford_m11.wrong_missing_term": {"m11": None, "m11_link2": "missing terms cy2**2*m2, 2*cy2*d2*m2"},
+    "stanford_m11.wrong_missing_term": {"m11": None, "m11_link2": "missing terms m2 cy2^2, 2 m2 d2 cy2"},
     "stanford_m11.wrong_sign": {"m11": None, "m11_link4": "yours - reference = "},
     "stanford_m11.wrong_factor": {"m11": None, "m11_link1": "differs by a factor 2"},
     "stanford_m11.wrong_swapped": {"m11": None, "m11_link4": None},
     "deluca_q1.wrong_degenerate": {"condition": "every alternative is degenerate"},
-    "deluca_q1.wrong_condition": {"condition": "does not make a2 vanish", "B": "extra term 2*a2*c2"},
+    "deluca_q1.wrong_condition": {"condition": "does not make a2 vanish", "B": "extra term 2 a2 c2"},
     "deluca_q1.wrong_missing_term": {"c": "should be 0"},
     "deluca_q2.wrong_insufficient": {"condition": "does not make a4 vanish"},
     "deluca_q2.wrong_sign": {"condition": "does not make a4 vanish"},
@@ -172,7 +172,7 @@ def test_stanford_memo_transcription_result():
                        "m11_link4": WRONG, "m11_link5": WRONG, "m11_link6": CORRECT}
     assert all(e.method == SYMBOLIC for e in res.entries)
     msg5 = res.entry("m11_link5").wrong_findings[0].message
-    assert msg5 == "yours - reference = -2*c4*cz5*m5*q3*s2*s5*(c2 + s4)"
+    assert msg5 == "yours - reference = -2 m5 cz5 q3 s2 c4 s5 (c2 + s4)"
 
 
 # --------------------------------------------------------------------------- exercise models vs refmodel
@@ -405,10 +405,10 @@ def test_cli_list_show_and_derive():
     # the seed's B of the bundled 2R instance: a1 = 10.62333..., a2 = m2 l1 d2 = 2.4, a3 = 1.28375
     r = robocheck("exercise", "derive", "deluca_2r", "--quantity", "B")
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines() == ["B[1,1] = 4.8*c2 + 10.6233333333", "B[1,2] = 2.4*c2 + 1.28375",
-                                     "B[2,1] = 2.4*c2 + 1.28375", "B[2,2] = 1.28375000000000"]
+    assert r.stdout.splitlines() == ["B[1,1] = 4.8 c2 + 10.6233333333", "B[1,2] = 2.4 c2 + 1.28375",
+                                     "B[2,1] = 2.4 c2 + 1.28375", "B[2,2] = 1.28375"]
     r = robocheck("exercise", "derive", "dynamics_deluca_2r", "--quantity", "g", "--coefficients")
-    assert r.stdout.splitlines() == ["g[1] = a4*c1 + a5*c12", "g[2] = a5*c12"]
+    assert r.stdout.splitlines() == ["g[1] = a4 c1 + a5 c12", "g[2] = a5 c12"]
     r = robocheck("exercise", "derive", "dh_fk_anthropomorphic", "--quantity", "fk", "--latex")
     assert r.returncode == 0 and r.stdout.startswith("\\left[\\begin{matrix}") and "\\cos" in r.stdout
     r = robocheck("exercise", "derive", "puma560", "--quantity", "B")
@@ -483,7 +483,8 @@ def test_the_answer_budget_in_terms_and_in_cpu_time():
     b = AnswerBudget(seconds=0.2)
     t0 = time.process_time()
     assert b.run(lambda: sum(i * i for i in itertools.count()), "stopped") == "stopped"
-    assert b.exhausted and 0.2 <= time.process_time() - t0 < 5.0
+    # (the kernel accounts ITIMER_PROF in scheduler ticks: it may fire one tick, <= 10 ms, before 0.2 s)
+    assert b.exhausted and 0.19 <= time.process_time() - t0 < 5.0
     assert b.run(lambda: "ran", "skipped") == "skipped"
 
 

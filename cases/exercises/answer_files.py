@@ -13,7 +13,9 @@ An **answer** (written by a student) names the exercise and gives each entry::
 Expressions follow :mod:`cases.exercises.parser`, in the names the entry allows (a
 definition may only stand for names the entry could use itself). Matrices are TOML lists
 of rows (a 1 x 1 matrix may be a bare expression, a vector a flat list); matrix indices in
-messages are 1-based (``B[1,2]``). Limits: :data:`MAX_MATRIX` rows and columns,
+messages are 1-based (``B[1,2]``). Any expression may be LaTeX (``'$\\frac{1}{2} m_2 l_1^2$'``,
+:mod:`cases.exercises.latex_input`), and a matrix or ik_solutions entry one LaTeX string
+holding the whole ``bmatrix``. Limits: :data:`MAX_MATRIX` rows and columns,
 :data:`MAX_ENTRIES` entries, :data:`MAX_BRANCHES` alternatives per condition,
 :data:`MAX_SOLUTIONS` inverse-kinematics solutions; every expression and relation within the
 parser's size limits *as the checker compares it* (definitions and, in physical space, the
@@ -28,7 +30,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -68,6 +70,8 @@ class Answer:
     definitions: dict[str, Parsed]
     values: dict[str, Any]
     student: str = ""
+    #: entry key -> why it could not be read (only with ``load_answer(..., lenient=True)``)
+    unreadable: dict[str, str] = field(default_factory=dict)
 
 
 def _names_through(node_names: Iterable[str], definitions: dict[str, set[str]]) -> set[str]:
@@ -126,9 +130,27 @@ class _AnswerFields(ExpressionFields):
             raise self.fail(where, problem)
         return size.cost
 
+    def latex_rows(self, value: Any, where: str) -> Any:
+        """``value`` as rows of ``$cell$`` strings when it is one LaTeX string holding a whole
+        matrix (``$\\begin{bmatrix} .. & .. \\\\ .. \\end{bmatrix}$``,
+        :func:`cases.exercises.latex_input.split_matrix`), else ``value`` unchanged."""
+        if not isinstance(value, str):
+            return value
+        from cases.exercises.latex_input import split_matrix
+
+        try:
+            rows = split_matrix(value)
+        except ParseError as e:
+            raise self.fail(where, str(e)) from None
+        return value if rows is None else rows
+
     def matrix(self, value: Any, where: str, spec: EntrySpec, shape: tuple[int, int]) -> list[list[Parsed]]:
+        """A matrix entry: a TOML list of rows (a vector may be flat, a 1 x 1 matrix a bare
+        expression) or one LaTeX string holding the whole matrix; each element is then read on
+        its own (``where[i,j]``)."""
         r, c = shape
         what = f"a {r} x {c} matrix (a list of {r} rows of {c} expressions)"
+        value = self.latex_rows(value, where)
         if not isinstance(value, list):
             if (r, c) == (1, 1):
                 return [[self.entry_expr(value, where, spec)]]
@@ -161,8 +183,10 @@ class _AnswerFields(ExpressionFields):
         return f"with {' and '.join(parts)} written out" if parts else ""
 
     def solutions(self, value: Any, where: str, spec: EntrySpec, n: int) -> list[list[Parsed]]:
-        """An ik_solutions entry: 1..MAX_SOLUTIONS solutions, each a list of n expressions."""
+        """An ik_solutions entry: 1..MAX_SOLUTIONS solutions, each a list of n expressions (or one
+        LaTeX matrix string, one row per solution)."""
         what = f"a list of solutions, each a list of {n} expressions"
+        value = self.latex_rows(value, where)
         if not isinstance(value, list) or not value:
             got = "an empty list" if isinstance(value, list) else type(value).__name__
             raise self.fail(where, f"expected {what}, got {got}")
@@ -200,11 +224,16 @@ class _AnswerFields(ExpressionFields):
             raise self.fail(where, f"{count} alternatives ('or') in total (limit {MAX_BRANCHES})")
         branches = [tuple(itertools.chain.from_iterable(combo))
                     for combo in itertools.product(*(c.branches for c in conds))]
-        return Condition(tuple(branches))
+        return Condition(tuple(branches), text="; ".join(c.text or str(v) for c, v in zip(conds, items, strict=True)))
 
 
-def load_answer(path: str | Path, exercise: Exercise) -> Answer:
-    """Read, parse and validate an answer file against ``exercise`` (no SymPy involved)."""
+def load_answer(path: str | Path, exercise: Exercise, *, lenient: bool = False) -> Answer:
+    """Read, parse and validate an answer file against ``exercise`` (no SymPy involved).
+
+    A problem of the file as a whole (not TOML, unknown keys, another exercise, a bad
+    definition) raises :class:`~cases.exercises.parser.AnswerError`. So does a problem in one
+    entry, unless ``lenient`` (batch grading): that entry is then left out of ``values`` and its
+    one-line reason kept in :attr:`Answer.unreadable`, and the other entries are read."""
     path = Path(path)
     raw = read_toml(path, AnswerError)
     f = _AnswerFields(str(path), exercise)
@@ -227,16 +256,28 @@ def load_answer(path: str | Path, exercise: Exercise) -> Answer:
         raise f.fail("answer", f"more than {MAX_ENTRIES} entries")
     f.define(defs)
     values: dict[str, Any] = {}
+    unreadable: dict[str, str] = {}
     for spec in exercise.entries:
         if spec.key not in ans:
             continue
-        v, w = ans[spec.key], f"answer.{spec.key}"
-        if spec.kind in ("matrix", "factorisation", "dh_table"):
-            values[spec.key] = f.matrix(v, w, spec, spec.shape)
-        elif spec.kind == "ik_solutions":
-            values[spec.key] = f.solutions(v, w, spec, exercise.model.n)
-        elif spec.kind == "condition":
-            values[spec.key] = f.condition(v, w, spec)
-        else:
-            values[spec.key] = f.text(v, w)
-    return Answer(path, exercise, defs, values, str(raw.get("student", "")))
+        total = f.total
+        try:
+            values[spec.key] = _entry_value(f, spec, ans[spec.key], exercise.model.n)
+        except AnswerError as e:
+            if not lenient:
+                raise
+            f.total = total  # an unreadable entry charges nothing to the answer's size
+            unreadable[spec.key] = f"{e.field}: {e.problem}" if e.field else e.problem
+    return Answer(path, exercise, defs, values, str(raw.get("student", "")), unreadable)
+
+
+def _entry_value(f: _AnswerFields, spec: EntrySpec, v: Any, n: int) -> Any:
+    """One entry of the [answer] table read as its kind asks."""
+    w = f"answer.{spec.key}"
+    if spec.kind in ("matrix", "factorisation", "dh_table"):
+        return f.matrix(v, w, spec, spec.shape)
+    if spec.kind == "ik_solutions":
+        return f.solutions(v, w, spec, n)
+    if spec.kind == "condition":
+        return f.condition(v, w, spec)
+    return f.text(v, w)

@@ -8,7 +8,8 @@ each entry of the answer to the check of its kind:
   where decidable, numeric otherwise, with counterexamples and hints);
 - conditions on the parameters (De Luca's Q1..Q3, seed 000): :mod:`cases.exercises.conditions`;
 - inverse-kinematics solution sets (Siciliano 2.12, seed 003): :mod:`cases.exercises.ik`;
-- text entries are shown, not checked; entries the answer lacks are "missing".
+- text entries are shown, not checked; entries the answer lacks are "missing", entries it
+  could not read (:func:`~cases.exercises.answer_files.load_answer` with ``lenient``) "unreadable".
 
 The symbolic work of one answer is bounded by :mod:`cases.exercises.budget` (estimated
 expanded sizes, then CPU time): an item beyond the budget gets a numeric verdict and a
@@ -26,8 +27,9 @@ from cases.exercises.budget import AnswerBudget
 from cases.exercises.conditions import check_condition
 from cases.exercises.context import Context
 from cases.exercises.ik import check_ik
+from cases.exercises.loading import EntrySpec
 from cases.exercises.matrices import check_dh, check_factorisation, check_matrix
-from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, WRONG, CheckResult, EntryResult
+from cases.exercises.results import CORRECT, MISSING, NOT_CHECKED, UNREADABLE, WRONG, CheckResult, EntryResult
 
 
 def check_answer(answer: Answer, *, seed: int = 0, samples: int = 24,
@@ -39,25 +41,31 @@ def check_answer(answer: Answer, *, seed: int = 0, samples: int = 24,
     ctx = Context(answer, seed, samples, budget)
     out = []
     for spec in answer.exercise.entries:
-        if spec.key not in answer.values:
-            out.append(EntryResult(spec.key, spec.title, spec.kind, MISSING,
-                                   notes=[f"no '{spec.key}' in the [answer] table"]))
-            continue
-        v = answer.values[spec.key]
-        if spec.kind == "matrix":
-            out.append(check_matrix(ctx, spec, v))
-        elif spec.kind == "dh_table":
-            out.append(check_dh(ctx, spec, v))
-        elif spec.kind == "factorisation":
-            out.append(check_factorisation(ctx, spec, v))
-        elif spec.kind == "ik_solutions":
-            out.append(check_ik(ctx, spec, v))
-        elif spec.kind == "condition":
-            out.append(check_condition(ctx, spec, v))
-        else:
-            out.append(EntryResult(spec.key, spec.title, spec.kind, NOT_CHECKED, notes=[str(v)]))
+        t_entry = time.perf_counter()
+        out.append(_check_entry(ctx, answer, spec))
+        out[-1].seconds = time.perf_counter() - t_entry
     ex = answer.exercise
     return CheckResult(ex.name, ex.title, str(answer.path), out, seed, samples, time.perf_counter() - t0)
+
+
+def _check_entry(ctx: Context, answer: Answer, spec: EntrySpec) -> EntryResult:
+    """The verdict on one entry, by the check of its kind (module docstring)."""
+    if spec.key in answer.unreadable:
+        return EntryResult(spec.key, spec.title, spec.kind, UNREADABLE, notes=[answer.unreadable[spec.key]])
+    if spec.key not in answer.values:
+        return EntryResult(spec.key, spec.title, spec.kind, MISSING, notes=[f"no '{spec.key}' in the [answer] table"])
+    v = answer.values[spec.key]
+    if spec.kind == "matrix":
+        return check_matrix(ctx, spec, v)
+    if spec.kind == "dh_table":
+        return check_dh(ctx, spec, v)
+    if spec.kind == "factorisation":
+        return check_factorisation(ctx, spec, v)
+    if spec.kind == "ik_solutions":
+        return check_ik(ctx, spec, v)
+    if spec.kind == "condition":
+        return check_condition(ctx, spec, v)
+    return EntryResult(spec.key, spec.title, spec.kind, NOT_CHECKED, notes=[str(v)])
 
 
 def format_result(result: CheckResult) -> str:

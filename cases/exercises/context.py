@@ -27,6 +27,7 @@ from cases.exercises.evaluation import numeric_values, to_sympy
 from cases.exercises.loading import EntrySpec
 from cases.exercises.parser import Node, Parsed, Size, free_names
 from cases.exercises.reference import Reference
+from cases.exercises.trig_canonical import canonical
 
 T = TypeVar("T")
 
@@ -55,6 +56,7 @@ class Context:
             self.table[name] = to_sympy(p.node, self.table)
         self._with_defs: dict[int, dict[str, NDArray]] = {}
         self._def_names: dict[str, set[str]] = {}
+        self._depends: dict[sp.Expr, set[str]] = {}
         for name, p in answer.definitions.items():
             self._def_names[name] = self.names_of(p.node)
 
@@ -103,6 +105,23 @@ class Context:
         for name in free_names(node):
             out |= self._def_names.get(name, {name})
         return out
+
+    def depends_on(self, expr: sp.Expr) -> set[str]:
+        """The names a reference expression really depends on: the symbols of its
+        trigonometric canonical form (:mod:`cases.exercises.trig_canonical`), in which
+        c1^2 + s1^2 is 1 and l2 - l2 is 0, so neither q1 nor l2 is named; the plain free
+        symbols outside that class. Cached per expression."""
+        cache = self._depends
+        if expr not in cache:
+            form = canonical(expr, self.qs)
+            if form is None:
+                names = {s.name for s in expr.free_symbols}
+            else:
+                n = len(self.qs)
+                names = {s.name for c in form.values() for s in c.free_symbols}
+                names |= {self.qs[i % n].name for m in form for i, k in enumerate(m) if k}
+            cache[expr] = names
+        return set(cache[expr])
 
     def size(self, node: Node, spec: EntrySpec) -> Size:
         """Estimated expanded size of an answer tree as the entry compares it."""

@@ -11,15 +11,18 @@ Symbolic hints (from yours - reference, tidied, in the vocabulary of the answer,
 the coefficients a_1..a_5 when the answer uses them):
 
 - the difference is one term t of the reference with the opposite sign: "missing term t"
-  ("missing parallel-axis term m2*d2**2" when t = m_k x y, a mass times two lengths);
+  ("missing parallel-axis term m2 d2^2" when t = m_k x y, a mass times two lengths);
 - one term t of the answer that the reference does not have: "extra term t";
 - -2 t for a term t of the reference: "sign of the term t";
 - otherwise, if short, the difference itself: "yours - reference = ...".
 
-Expressions are printed with the slides' shorthand: c1 = cos(q1), s12 = sin(q1 + q2)
-(:func:`show`), after :func:`tidy` (expanded, each trigonometric cofactor gently
-trigsimp'ed under a time budget, float rounding cleaned), which also serves
-``robocheck exercise derive``.
+Expressions are printed in the notation of the slides (:func:`show`): the shorthand
+c1 = cos(q1), s12 = sin(q1 + q2), products by juxtaposition in the slides' order of factors
+(``2 m2 l1 d2 c2``, ``-a2 s2 qd2``, ``1/2 m2 l1^2``), ``^`` for powers, terms by joint and
+degree (``a1 + 2 a2 c2``); the answer parser reads every printed expression back to the same
+expression (tested by round trip). They are printed after :func:`tidy` (expanded, each
+trigonometric cofactor gently trigsimp'ed under a time budget, float rounding cleaned),
+which also serves ``robocheck exercise derive``.
 """
 
 from __future__ import annotations
@@ -49,14 +52,169 @@ def _indices(arg: sp.Expr, qs: Sequence[sp.Symbol]) -> str | None:
     return "".join(map(str, idx)) if len(set(idx)) == len(idx) else None
 
 
+# --------------------------------------------------------------------------- the slides' notation
+
+#: factor groups in the order the slides write a product: numeric coefficient (and pi,
+#: sqrt(2)), masses m_i, lengths l_i / d_i / a_i, other parameters, inertias I_..., g0, joint
+#: variables q_i, the shorthand c1 / s12, other functions, velocities qd_i, parenthesised sums
+_NUMBER, _MASS, _LENGTH, _PARAM, _INERTIA, _GRAVITY, _JOINT, _TRIG, _FUNC, _VELOCITY, _SUM = range(11)
+_Q_PART = (_JOINT, _TRIG, _FUNC)
+_FUNCTION_NAMES: dict[type, str] = {
+    sp.sin: "sin", sp.cos: "cos", sp.tan: "tan", sp.asin: "asin", sp.acos: "acos", sp.atan: "atan",
+    sp.atan2: "atan2", sp.exp: "exp", sp.log: "log", sp.Abs: "abs",
+}
+FactorKey = tuple[int, tuple[int, ...], str, float]
+
+
+def _number_text(x: sp.Number) -> str:
+    """An integer, p/q, or a float to 12 significant digits (parseable: 1e-05, 4.8)."""
+    if isinstance(x, sp.Rational):
+        return str(x.p) if x.q == 1 else f"{x.p}/{x.q}"
+    return f"{float(x):.12g}"
+
+
+class _Slides:
+    """The printer behind :func:`show` (see its docstring)."""
+
+    def __init__(self, qs: Sequence[sp.Symbol]) -> None:
+        self.qs = list(qs)
+        self.pos = {q: i + 1 for i, q in enumerate(self.qs)}
+
+    # ---- ordering
+    def factor_key(self, f: sp.Expr) -> FactorKey:
+        base, ex = f.as_base_exp() if isinstance(f, sp.Pow) else (f, sp.Integer(1))
+        power = -float(ex) if ex.is_Number else 0.0  # higher powers first: qd1^2 + qd1 qd2
+        if isinstance(base, sp.Symbol):
+            name = base.name
+            idx = tuple(int(d) for d in re.findall(r"\d+", name))
+            if base in self.pos:
+                group = _JOINT
+            elif re.fullmatch(r"qd\d+", name):
+                group = _VELOCITY
+            elif re.fullmatch(r"m\d*", name):
+                group = _MASS
+            elif re.fullmatch(r"[lda]\d+", name):
+                group = _LENGTH
+            elif name.startswith("I"):
+                group = _INERTIA
+            elif re.fullmatch(r"g\d*", name):
+                group = _GRAVITY
+            else:
+                group = _PARAM
+            return (group, idx, name, power)
+        if base.is_number:
+            return (_NUMBER, (), str(base), power)
+        if isinstance(base, (sp.sin, sp.cos)):
+            idx_text = _indices(base.args[0], self.qs)
+            if idx_text:
+                return (_TRIG, tuple(int(d) for d in idx_text), "c" if isinstance(base, sp.cos) else "s", power)
+        joints = tuple(sorted(self.pos[q] for q in base.free_symbols & set(self.pos)))
+        if isinstance(base, sp.Add):
+            return (_SUM, joints, self.expr(base), power)
+        return (_FUNC, joints, self.factor(base), power)
+
+    def split(self, t: sp.Expr) -> tuple[sp.Number, list[sp.Expr], list[sp.Expr]]:
+        """(numeric coefficient, numerator factors, denominator factors) of a term, sorted."""
+        coeff, rest = t.as_coeff_Mul()
+        num, den = [], []
+        for f in sp.Mul.make_args(rest) if rest != 1 else ():
+            if isinstance(f, sp.Pow) and f.exp.is_Rational and f.exp.is_negative:
+                den.append(f.base if f.exp == -1 else sp.Pow(f.base, -f.exp))
+            else:
+                num.append(f)
+        return coeff, sorted(num, key=self.factor_key), sorted(den, key=self.factor_key)
+
+    def term_key(self, t: sp.Expr) -> tuple[tuple[FactorKey, ...], ...]:
+        """Terms free of q first, then by joint (shorthand indices, q_i, degree), velocities,
+        parameters: a1 + 2 a2 c2, -a1 s1 - a2 s12 - a3 s123; numbers last: q1 + pi/2."""
+        _, num, den = self.split(t)
+        keys = [self.factor_key(f) for f in num]
+        constant = ((int(self.constant(t)), (), "", 0.0),)
+        in_q = [k[0] in _Q_PART or (k[0] == _SUM and bool(k[1])) for k in keys]
+        return (constant, tuple(k for k, q in zip(keys, in_q) if q),
+                tuple(k for k in keys if k[0] == _VELOCITY),
+                tuple(k for k, q in zip(keys, in_q) if not q and k[0] != _VELOCITY),
+                tuple(self.factor_key(f) for f in den), ((0, (), sp.sstr(t), 0.0),))
+
+    def constant(self, t: sp.Expr) -> bool:
+        """A term that is a number (1, pi/2, sqrt(3)/2)."""
+        _, num, den = self.split(t)
+        return not den and all(self.factor_key(f)[0] == _NUMBER for f in num)
+
+    # ---- printing
+    def expr(self, e: sp.Expr) -> str:
+        terms = sorted(e.args, key=self.term_key) if isinstance(e, sp.Add) else [e]
+        if len(terms) > 1 and self.constant(terms[-1]) and terms[-1].could_extract_minus_sign() is False \
+                and terms[0].could_extract_minus_sign():  # 1 - 2 s4^2, not -2 s4^2 + 1
+            terms = [terms[-1], *terms[:-1]]
+        out = ""
+        for k, t in enumerate(terms):
+            negative, text = self.term(t)
+            out += ("-" if negative else "") + text if k == 0 else (" - " if negative else " + ") + text
+        return out
+
+    def term(self, t: sp.Expr) -> tuple[bool, str]:
+        """(negative, text without the sign) of a product: coefficient, factors by group,
+        then '/' and the denominator ("1/2 m2 l1^2", "m2 l1/m1", "a2/(2 m1)")."""
+        coeff, num, den = self.split(t)
+        if not (coeff.is_Rational or coeff.is_Float):  # zoo, nan, complex: not a term of ours
+            return False, sp.sstr(t)
+        negative, coeff = bool(coeff < 0), abs(coeff)
+        factors = [self.factor(f) for f in num]
+        if num == [sp.pi] and not den and isinstance(coeff, sp.Rational):  # pi/2, 3 pi/2
+            return negative, ("pi" if coeff.p == 1 else f"{coeff.p} pi") + (f"/{coeff.q}" if coeff.q != 1 else "")
+        if den:
+            p, q = (coeff.p, coeff.q) if isinstance(coeff, sp.Rational) else (coeff, 1)
+            top = ([] if p == 1 and factors else [_number_text(sp.sympify(p))]) + factors
+            bottom = ([str(q)] if q != 1 else []) + [self.factor(f) for f in den]
+            return negative, " ".join(top) + "/" + (bottom[0] if len(bottom) == 1 else f"({' '.join(bottom)})")
+        lead = [] if coeff == 1 and factors else [_number_text(coeff)]
+        return negative, " ".join(lead + factors)
+
+    def factor(self, f: sp.Expr) -> str:
+        """One factor of a product, as the parser's 'power' (never needs parentheses)."""
+        if isinstance(f, sp.Symbol):
+            return f.name
+        if f is sp.pi:
+            return "pi"
+        if f is sp.E:
+            return "exp(1)"
+        if isinstance(f, sp.Pow) and f.exp.is_Rational:
+            if f.exp == sp.Rational(1, 2):
+                return f"sqrt({self.expr(f.base)})"
+            ex = f.exp
+            return f"{self.base(f.base)}^" + (str(ex) if ex.is_Integer and ex > 0 else f"({_number_text(ex)})")
+        if isinstance(f, (sp.sin, sp.cos)):
+            idx = _indices(f.args[0], self.qs)
+            if idx:
+                return ("s" if isinstance(f, sp.sin) else "c") + idx
+        name = _FUNCTION_NAMES.get(type(f))
+        if name:
+            return f"{name}({', '.join(self.expr(a) for a in f.args)})"
+        if isinstance(f, (sp.Add, sp.Mul)) or (f.is_Number and (f.is_negative or not f.is_Integer)):
+            return f"({self.expr(f)})"
+        return sp.sstr(f)
+
+    def base(self, b: sp.Expr) -> str:
+        """The base of a power: a name, a call or a positive integer as is, else in parentheses."""
+        if isinstance(b, sp.Symbol) or b is sp.pi or (b.is_Integer and b.is_positive):
+            return self.factor(b)
+        if (isinstance(b, (sp.sin, sp.cos)) and _indices(b.args[0], self.qs)) or type(b) in _FUNCTION_NAMES:
+            return self.factor(b)
+        return f"({self.expr(b)})"
+
+
 def show(expr: sp.Basic, qs: Sequence[sp.Symbol]) -> str:
-    """Plain text with the shorthand c1, s12, ... for sin/cos of sums of joint variables."""
-    rep = {}
-    for f in sp.sympify(expr).atoms(sp.sin, sp.cos):
-        idx = _indices(f.args[0], qs)
-        if idx:
-            rep[f] = sp.Symbol(("s" if isinstance(f, sp.sin) else "c") + idx)
-    return sp.sstr(sp.sympify(expr).xreplace(rep))
+    """An expression in the notation of the slides, which the answer parser reads back:
+    products by juxtaposition with single spaces, ``^`` for powers, the shorthand c1 = cos(q1),
+    s12 = sin(q1 + q2), factors in the slides' order (number, masses, lengths, other
+    parameters, inertias, g0, q_i, c_i / s_i, velocities: ``2 m2 l1 d2 c2``, ``-a2 s2 qd2``,
+    ``1/2 m2 l1^2``), terms free of q first, then by joint and degree (``a1 + 2 a2 c2``),
+    parentheses only where the parser needs them (``-a2 s2 (qd1 + qd2)``, ``m2 l1/m1``)."""
+    e = sp.sympify(expr)
+    if not isinstance(e, sp.Expr):
+        return sp.sstr(e)
+    return _Slides(qs).expr(e)
 
 
 def number(x: float) -> str:

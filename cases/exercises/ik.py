@@ -19,7 +19,10 @@ tol is the exercise's ``target.tolerance``: 1e-8 by default (closed forms evalua
 float64), larger for answers written as rounded numbers (e.g. 1e-3 for 4 decimals).
 
 A wrong solution is compared with the nearest reference solution component by component:
-"theta_6: opposite sign", "theta_4: off by pi".
+"theta_6: opposite sign", "theta_4: off by pi", "theta_5: given in degrees?"; a solution
+whose values are a reference solution in degrees (yours x pi/180 equal to it, modulo 2 pi,
+within the matching tolerance, at every target) is named as such: "given in degrees? angles
+are in radians".
 """
 
 from __future__ import annotations
@@ -86,6 +89,13 @@ def _rotation_text(T: NDArray) -> str:
     return "R = [" + "; ".join(" ".join(f"{x:.4g}" for x in row) for row in R) + "]"
 
 
+def _in_degrees(y: NDArray, ref: NDArray, match_tol: float) -> bool:
+    """True when the values y are the reference angles ref in degrees: y pi/180 = ref (modulo
+    2 pi, within the matching tolerance) at every target, and not already ref in radians."""
+    rad = y * (np.pi / 180.0)
+    return bool(np.all(np.abs(_wrap(rad - ref)) <= match_tol) and not np.all(np.abs(_wrap(y - ref)) <= match_tol))
+
+
 def _component_hints(y: NDArray, S_near: NDArray, names: list[str], match_tol: float) -> list[str]:
     """How the solution values y (N, n) differ from the nearest reference solution (N, n):
     per component "opposite sign", "off by pi" or "differs", then pairs of swapped components."""
@@ -97,6 +107,8 @@ def _component_hints(y: NDArray, S_near: NDArray, names: list[str], match_tol: f
             continue
         if np.all(np.abs(_wrap(yc + rc)) <= match_tol):
             parts.append(f"{names[c]}: opposite sign")
+        elif _in_degrees(yc, rc, match_tol):
+            parts.append(f"{names[c]}: given in degrees? angles are in radians")
         elif np.all(np.abs(np.abs(_wrap(yc - rc)) - np.pi) <= match_tol):
             parts.append(f"{names[c]}: off by pi")
         else:
@@ -122,13 +134,18 @@ def _solution_finding(ctx: Context, s: int, y: NDArray, T: NDArray, S_ref: NDArr
     if np.all(res <= reach_tol):
         return Finding(where, True, NUMERIC, "reaches every target")
     j = int(np.argmax(res))
+    degrees = [r for r in range(k) if _in_degrees(y, S_ref[:, r], match_tol)]
     gap = np.abs(_wrap(S_ref[j] - y[j]))  # (k, n)
-    near = int(min(range(k), key=lambda r: (-(gap[r] <= match_tol).sum(), gap[r].max())))
+    near = degrees[0] if degrees else int(min(range(k), key=lambda r: (-(gap[r] <= match_tol).sum(), gap[r].max())))
     parts = _component_hints(y, S_ref[:, near], names, match_tol)
     values = ", ".join(hints.number(float(v)) for v in y[j])
     refv = ", ".join(hints.number(float(v)) for v in S_ref[j, near])
-    msg = "does not reach the target" + (f" (compared with reference solution {near + 1}: " + "; ".join(parts)
-                                         + ")" if parts else "")
+    if degrees:
+        msg = (f"does not reach the target: given in degrees? angles are in radians (yours x pi/180 is "
+               f"reference solution {near + 1})")
+    else:
+        msg = "does not reach the target" + (f" (compared with reference solution {near + 1}: " + "; ".join(parts)
+                                             + ")" if parts else "")
     res_text = "not a real number" if not np.isfinite(res[j]) else f"residual {hints.number(res[j])}"
     Tt = T.copy()
     Tt[:, :3, :3] = np.swapaxes(T[:, :3, :3], -1, -2)

@@ -28,6 +28,10 @@ the answer::
     link = 3                           # B_link: contribution of link 3 to B
     space = "physical"                 # or "coefficients": compare in a1..ak as free symbols
     subs = { a2 = "0" }                # optional substitution applied to the reference
+    points = 2                         # grading (robocheck exercise grade): the entry's points,
+                                       # default 1 (text entries 0: graded by hand, see below)
+    partial = "items"                  # "none" (default: all or nothing) or "items": points x the
+                                       # fraction of its items right (elements, DH rows, solutions)
 
 Expressions follow :mod:`cases.exercises.parser`. ``model.robot`` is a bundled robot or a
 robot file (a relative path is relative to the exercise's folder), loaded with the exercise
@@ -51,7 +55,7 @@ from typing import Any
 
 from cases.exercises.parser import AnswerError, Namespace, Parsed, ParseError, check_name, parse_expression
 from refmodel.errors import RobocheckError
-from refmodel.file_reading import read_regular_file
+from refmodel.file_reading import brief, read_regular_file
 from refmodel.toml_fields import FieldReader, parse_toml
 
 EXERCISES_DIR = Path(__file__).parent
@@ -69,6 +73,9 @@ DOMAINS = ("positive", "nonnegative", "real")
 KINDS = ("matrix", "dh_table", "ik_solutions", "condition", "factorisation", "text")
 QUANTITIES = ("fk", "J", "B", "B_link", "C", "c", "g", "T", "U")
 CHECKS = ("vanish", "positive_definite", "diagonal_positive")
+PARTIAL = ("none", "items")
+#: The largest points an entry may carry (a typo such as 1e9 points is refused).
+MAX_POINTS = 1000.0
 
 
 class ExerciseError(AnswerError):
@@ -134,6 +141,8 @@ class EntrySpec:
     count: int | None = None
     shape: tuple[int, int] = (1, 1)
     namespace: Namespace = field(default_factory=Namespace)
+    points: float = 1.0
+    partial: str = "none"
 
 
 @dataclass(frozen=True)
@@ -384,10 +393,24 @@ def _condition_fields(f: ExpressionFields, e: dict[str, Any], w: str, n: int, mo
     return kw
 
 
+def _grading_fields(f: ExpressionFields, e: dict[str, Any], w: str, kind: str) -> dict[str, Any]:
+    """``points`` (default 1, text entries 0: graded by hand) and ``partial`` of an entry."""
+    default = 0.0 if kind == "text" else 1.0
+    points = f.scalar(f"{w}.points", e["points"]) if "points" in e else default
+    if not 0 <= points <= MAX_POINTS:
+        raise f.fail(f"{w}.points", f"expected a number of points in 0..{MAX_POINTS:g}, got {points:g}")
+    partial = e.get("partial", "none")
+    if partial not in PARTIAL:
+        raise f.fail(f"{w}.partial", f"expected one of {', '.join(PARTIAL)}, got {brief(repr(partial))}")
+    if partial == "items" and kind in ("text", "condition"):
+        raise f.fail(f"{w}.partial", f"a {kind} entry has no items to give partial credit for (use 'none')")
+    return {"points": points, "partial": partial}
+
+
 def _entry(f: ExpressionFields, raw: Any, i: int, model: Model, targets: tuple[str, ...]) -> EntrySpec:
     w = f"entries[{i + 1}]"
     e = f.table(raw, w, {"key", "kind", "title", "quantity", "rows", "cols", "link", "space", "subs", "check",
-                         "targets", "require", "box", "skew", "count", "depends_on_q"})
+                         "targets", "require", "box", "skew", "count", "depends_on_q", "points", "partial"})
     key = f.text(e.get("key"), f"{w}.key")
     kind = e.get("kind", "matrix")
     if kind not in KINDS:
@@ -418,6 +441,7 @@ def _entry(f: ExpressionFields, raw: Any, i: int, model: Model, targets: tuple[s
         kw.update(count=count, shape=(count, n))
     elif kind == "condition":
         kw.update(_condition_fields(f, e, w, n, model, space, q_ok))
+    kw.update(_grading_fields(f, e, w, kind))
     if "subs" in e:
         sns = Namespace(0, False, pnames)
         subs = f.table(e["subs"], f"{w}.subs", set(pnames))

@@ -14,13 +14,16 @@ Every expression of the answer is compared with the reference closed form of
   mistake of order 1e-1.
 
 A symbolic decision is final; otherwise the numeric verdict stands. A wrong expression
-comes with a counterexample (the sample with the largest difference: the variables and
-both values) and, where one applies, a hint of :mod:`cases.exercises.hints`.
+comes with a counterexample (the sample with the largest difference: both values and the
+names the element depends on -- those of the reference element's canonical form, in the
+answer's vocabulary a_1..a_5 when the answer uses it, and those the answer's element uses,
+through its definitions) and, where one applies, a hint of :mod:`cases.exercises.hints`.
 
 - matrix entries (fk, J, B, C, g, ...): element by element, then whole-matrix hints
   (transposed, swapped rows, R^T in a pose, a C that factorises c but is not Christoffel's);
 - DH tables: row by row through A_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) (Siciliano
-  2.8, seed 003 "Denavit-Hartenberg"), a row being right when its A_i is;
+  2.8, seed 003 "Denavit-Hartenberg"), a row being right when its A_i is; an alpha (or a
+  constant offset of theta) equal to the reference's in degrees, 90 for pi/2, is named so;
 - factorisations S(q, qd) of the velocity terms (De Luca Q4, seed 000; Siciliano 7.3):
   S qd = c(q, qd), and B-dot - 2S skew-symmetric or not as the entry asks.
 """
@@ -70,6 +73,16 @@ def _in_vocabulary(ctx: Context, expr: sp.Expr, used_coefficients: bool, spec: E
         except (ValueError, sp.PolynomialError):  # not a polynomial combination of the coefficients
             return expr
     return expr
+
+
+def _depends_on(ctx: Context, spec: EntrySpec, p: Parsed, ref: sp.Expr) -> set[str]:
+    """The names a wrong element depends on, for its counterexample: those of the reference
+    element (in the answer's vocabulary: a1, a2 when the answer uses the coefficients, see
+    :meth:`Context.depends_on`) and those the answer's element uses, through its definitions."""
+    yours = ctx.names_of(p.node)
+    uses_coef = spec.space == "physical" and bool(yours & {str(c) for c in ctx.ref.coefficients})
+    ref_v = ctx.symbolic(lambda: _in_vocabulary(ctx, ref, True, spec), ref) if uses_coef else ref
+    return ctx.depends_on(ref_v) | yours
 
 
 def _form_terms(form: dict[tuple[int, ...], sp.Expr]) -> int:
@@ -143,7 +156,7 @@ def compare(ctx: Context, spec: EntrySpec, where: str, p: Parsed, ref: sp.Expr, 
         message = f"differs ({numeric_why})"
     if bad.any():
         j = int(np.nanargmax(np.where(np.isfinite(y), np.abs(y - r), np.inf)))
-        names = [str(s) for s in ref.free_symbols] + sorted(ctx.names_of(p.node))
+        names = sorted(_depends_on(ctx, spec, p, ref))
         cex = f"at {ctx.sample_text(env, j, names)}: yours {hints.number(y[j])}, reference {hints.number(r[j])}"
     else:
         assert yours is not None  # decided False symbolically
@@ -200,6 +213,14 @@ def _wrapped(x: NDArray) -> NDArray:
     return np.abs(np.remainder(x + np.pi, 2 * np.pi) - np.pi)
 
 
+def _in_degrees(yours: NDArray, ref: NDArray) -> bool:
+    """True when an angle (alpha, or theta's offset from q_i) of the answer is the reference's
+    in degrees: yours = ref 180/pi at every sample (90 for pi/2, -90, 180 for pi), ref != 0."""
+    deg = ref * (180.0 / np.pi)
+    return bool(np.all(np.isfinite(yours)) and np.any(np.abs(ref) > 1e-6)
+                and np.all(np.abs(yours - deg) <= 1e-9 * (1.0 + np.abs(deg))))
+
+
 def _dh_item(row: list[Parsed]) -> Node:
     """A tree as large as the largest elements of A = Rz(theta) Tz(d) Tx(a) Rx(alpha), for the
     size estimate of a DH row: a cos(theta) + cos(theta) sin(alpha) + d."""
@@ -246,16 +267,21 @@ def check_dh(ctx: Context, spec: EntrySpec, rows: list[list[Parsed]]) -> EntryRe
         if np.all(np.abs(pv[0] - rv[2]) <= tol) and np.all(np.abs(pv[2] - rv[0]) <= tol) \
                 and not np.all(np.abs(rv[0] - rv[2]) <= tol):
             diffs.append("a and d swapped")
+        joint = env[f"q{i + 1}"] if ctx.kinds[i] == "revolute" else np.zeros_like(pv[3])
         for k, name in enumerate(names):
             delta = _wrapped(pv[k] - rv[k]) if name in ("alpha", "theta") else np.abs(pv[k] - rv[k])
             if np.any(delta > tol):
-                diffs.append(f"{name} is {_short(hints.show(ctx.student(row[k], spec), ctx.qs))}, "
-                             f"expected {hints.show(ref_row[k], ctx.qs)}")
+                yours = _short(hints.show(ctx.student(row[k], spec), ctx.qs))
+                expected = hints.show(ref_row[k], ctx.qs)
+                offset = joint if name == "theta" else 0.0
+                if name in ("alpha", "theta") and _in_degrees(pv[k] - offset, rv[k] - offset):
+                    diffs.append(f"{name} is {yours}: in degrees? {name} is in radians ({expected})")
+                else:
+                    diffs.append(f"{name} is {yours}, expected {expected}")
         if numeric_why:
             diffs.append(numeric_why)
         j = int(np.argmax(np.max(np.abs(Av - Rv), axis=(0, 1))))
-        used = [str(s) for x in ref_row for s in x.free_symbols] + sorted(set().union(*(ctx.names_of(p.node)
-                                                                                       for p in row)))
+        used = sorted(set().union(*(ctx.depends_on(x) for x in ref_row), *(ctx.names_of(p.node) for p in row)))
         gap = hints.number(float(np.max(np.abs(Av - Rv)[..., j])))
         cex = f"A_{i + 1} differs by {gap} at {ctx.sample_text(env, j, used)}"
         findings.append(Finding(f"row {i + 1}", False, method, "; ".join(diffs), cex))
@@ -277,7 +303,10 @@ def check_factorisation(ctx: Context, spec: EntrySpec, value: list[list[Parsed]]
     Bdv = np.stack([np.stack([ctx.values(Bdot[i, j], env) for j in range(n)]) for i in range(n)])
     tol = REL_TOL * (1.0 + float(np.max(np.abs(Bdv))) + float(np.max(np.abs(cv))))
     findings = []
-    yours_names = sorted(set().union(*(ctx.names_of(p.node) for row in value for p in row)))
+
+    def row_names(i: int) -> set[str]:  # (S qd)[i] = sum_j S_ij qd_j
+        return set().union(*(ctx.names_of(p.node) | ({f"qd{j + 1}"} if p.value != 0 else set())
+                             for j, p in enumerate(value[i])))
     # the symbolic decisions (canonical forms of S qd - c and N + N^T), within the budget
     numeric_why = ctx.numeric_only([p.node for row in value for p in row], spec)
     fs: list[Any] | None = None
@@ -298,11 +327,11 @@ def check_factorisation(ctx: Context, spec: EntrySpec, value: list[list[Parsed]]
     if ok1:
         findings.append(Finding("S qd = c(q, qd)", True, m1, note1))
     else:
-        i, j = np.unravel_index(int(np.nanargmax(np.abs(res))), res.shape)
-        names = yours_names + [str(s) for s in c_ref.free_symbols]
+        i, j = (int(x) for x in np.unravel_index(int(np.nanargmax(np.abs(res))), res.shape))
+        names = sorted(row_names(i) | ctx.depends_on(c_ref[i, 0]))
         findings.append(Finding("S qd = c(q, qd)", False, m1, f"(S qd)[{i + 1}] differs from c[{i + 1}]"
                                 + (f" ({note1})" if note1 else ""),
-                                f"at {ctx.sample_text(env, int(j), names)}: (S qd)[{i + 1}] = "
+                                f"at {ctx.sample_text(env, j, names)}: (S qd)[{i + 1}] = "
                                 f"{hints.number(res[i, j] + cv[i, j])}, c[{i + 1}] = {hints.number(cv[i, j])}"))
     # 2. N = B-dot - 2 S skew-symmetric?
     Nv = Bdv - 2 * Sv
@@ -316,13 +345,14 @@ def check_factorisation(ctx: Context, spec: EntrySpec, value: list[list[Parsed]]
     if skew == want:
         findings.append(Finding(where, True, m2, note2))
     elif want:
-        i, j, k = np.unravel_index(int(np.argmax(np.abs(sym))), sym.shape)
-        names = yours_names + [str(s) for s in Bdot.free_symbols]
+        i, j, k = (int(x) for x in np.unravel_index(int(np.argmax(np.abs(sym))), sym.shape))
+        names = sorted(ctx.names_of(value[i][j].node) | ctx.names_of(value[j][i].node) | ctx.depends_on(Bdot[i, j])
+                       | ctx.depends_on(Bdot[j, i]))
         what = (f"N[{i + 1},{i + 1}] = {hints.number(sym[i, j, k] / 2)} (not 0)" if i == j else
                 f"N[{i + 1},{j + 1}] + N[{j + 1},{i + 1}] = {hints.number(sym[i, j, k])}")
         findings.append(Finding(where, False, m2, "N = B-dot - 2S is not skew-symmetric"
                                 + (f" ({note2})" if note2 else ""),
-                                f"at {ctx.sample_text(env, int(k), names)}: {what}"))
+                                f"at {ctx.sample_text(env, k, names)}: {what}"))
     else:
         findings.append(Finding(where, False, m2, "N = B-dot - 2S is skew-symmetric: this factorisation does "
                                 "satisfy the property (the entry asks for one that does not)",

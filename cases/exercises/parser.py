@@ -32,6 +32,14 @@ Names (the namespace is given by the exercise, see :class:`Namespace`):
 
 Functions: sin, cos, tan, asin, acos, atan, atan2(y, x), sqrt, exp, log, abs.
 
+LaTeX input: a string that, stripped, is wrapped in ``$...$`` (or ``$$...$$``, ``\\(...\\)``,
+``\\[...\\]``) is translated first by :func:`cases.exercises.latex_input.latex_to_text`, a
+whitelist of LaTeX (``\\frac``, ``\\sqrt``, ``\\sin``, ``^``, ``_``, ``\\cdot``, ``\\dot q_1``, ...; see
+that module) into the syntax above, and then parsed here like any other entry: LaTeX is never
+run through TeX nor evaluated, and an unknown command is refused with its position. Messages
+about the translation show it ("... of the LaTeX read as 'a1 + 2 a2 cos(q2)'"). Each
+:class:`Parsed` and :class:`Condition` keeps its source as written in ``text``.
+
 Limits (a hostile answer is rejected with one clear line, quickly, before anything is
 built): at most :data:`MAX_CHARS` characters per expression, nesting depth
 :data:`MAX_DEPTH`, number literals of at most :data:`MAX_LITERAL_DIGITS` digits with a
@@ -54,11 +62,11 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import TypeVar
 
+from cases.exercises.latex_input import is_latex, latex_to_text
+from cases.exercises.syntax import FUNCTIONS, MAX_CHARS, MAX_DEPTH, ParseError
 from refmodel.errors import RobocheckError
 from refmodel.file_reading import brief
 
-MAX_CHARS = 20_000
-MAX_DEPTH = 50
 MAX_LITERAL_DIGITS = 30
 MAX_LITERAL_EXP = 30
 MAX_EXPONENT = 12
@@ -67,10 +75,6 @@ MAX_DEGREE = 100
 MAX_BITS = 10_000
 MAX_NAME = 40
 
-FUNCTIONS: dict[str, int] = {
-    "sin": 1, "cos": 1, "tan": 1, "asin": 1, "acos": 1, "atan": 1, "atan2": 2,
-    "sqrt": 1, "exp": 1, "log": 1, "abs": 1,
-}
 CONSTANTS = ("pi",)
 RELATIONS = ("<", "<=", ">", ">=", "=", "==")
 _SHORTHAND = re.compile(r"^[cs][1-9]+$")
@@ -84,10 +88,6 @@ class AnswerError(RobocheckError, ValueError):
     def __init__(self, file: str, field: str, problem: str) -> None:
         self.file, self.field, self.problem = file, field, problem
         super().__init__(f"{file}: {field}: {problem}" if field else f"{file}: {problem}")
-
-
-class ParseError(ValueError):
-    """A problem in one expression string; the loaders add the file and field."""
 
 
 # --------------------------------------------------------------------------- syntax tree
@@ -175,9 +175,11 @@ class Relation:
 
 @dataclass(frozen=True)
 class Condition:
-    """A disjunction of conjunctions of relations: any(all(rel for rel in conj) for conj)."""
+    """A disjunction of conjunctions of relations: any(all(rel for rel in conj) for conj);
+    ``text``, the source as written (not compared)."""
 
     branches: tuple[tuple[Relation, ...], ...]
+    text: str = field(default="", compare=False)
 
 
 # --------------------------------------------------------------------------- namespace
@@ -264,7 +266,9 @@ def _bad_character(text: str, pos: int) -> ParseError:
         why = "brackets are not part of expressions (write a matrix as a TOML list of lists of strings)"
     elif ch in "'\"":
         why = "quotes are not allowed (an answer is an expression, not code)"
-    elif ch in ";:@#!$&|~`\\%?":
+    elif ch in "$\\":
+        why = f"{ch!r} is not an operator of answers (LaTeX input must be the whole entry, wrapped in $...$)"
+    elif ch in ";:@#!&|~`%?":
         why = f"{ch!r} is not an operator of answers (use + - * / ^ and parentheses)"
     else:
         why = f"character {ch!r} (U+{ord(ch):04X}) is not allowed"
@@ -629,11 +633,13 @@ def _split_hint(name: str, ns: Namespace) -> str:
 
 @dataclass(frozen=True)
 class Parsed:
-    """One parsed expression: the tree, its size estimate and its value if it is a number."""
+    """One parsed expression: the tree, its size estimate, its value if it is a number, and
+    ``text``, the source as written (the LaTeX source for LaTeX input; not compared)."""
 
     node: Node
     size: Size
     value: Fraction | None = None
+    text: str = field(default="", compare=False)
 
 
 def parse_expression(text: object, ns: Namespace) -> Parsed:
@@ -654,15 +660,33 @@ def parse_expression(text: object, ns: Namespace) -> Parsed:
         text = repr(text)
     elif not isinstance(text, str):
         raise ParseError(f"expected an expression (a string or a number), got {type(text).__name__}")
-    it = _Parser(text, ns).parse_expression()
-    return Parsed(it.node, it.size, it.value)
+    it = _latex_or_plain(text, ns).parse_expression()
+    return Parsed(it.node, it.size, it.value, text)
 
 
 def parse_condition(text: object, ns: Namespace) -> Condition:
-    """Parse a condition such as ``"d2 = 0"`` or ``"a3 > 0 and a1*a3 - a3^2 - a2^2 > 0"``."""
+    """Parse a condition such as ``"d2 = 0"`` or ``"a3 > 0 and a1*a3 - a3^2 - a2^2 > 0"``
+    (or its LaTeX, ``"$a_3 > 0 \\land a_1 a_3 - a_3^2 - a_2^2 > 0$"``)."""
     if not isinstance(text, str):
         raise ParseError(f"expected a condition string, got {type(text).__name__}")
-    return _Parser(text, ns).parse_condition()
+    cond = _latex_or_plain(text, ns).parse_condition()
+    return Condition(cond.branches, text)
+
+
+class _LatexParser(_Parser):
+    """The parser over the plain translation of a LaTeX entry: its messages show that translation."""
+
+    def fail(self, msg: str, tok: Token | None = None) -> ParseError:
+        t = tok or self.tok
+        return ParseError(f"{msg} at character {t.pos + 1} of the LaTeX read as {brief(self.text, 80)!r}")
+
+
+def _latex_or_plain(text: str, ns: Namespace) -> _Parser:
+    """The parser of ``text``; a LaTeX entry (``$...$``, :mod:`cases.exercises.latex_input`) is
+    translated to the plain syntax first."""
+    if ("$" in text or "\\" in text) and is_latex(text):
+        return _LatexParser(latex_to_text(text), ns)
+    return _Parser(text, ns)
 
 
 def parse_definitions(items: Mapping[str, object], ns: Namespace, *, limit: int = 100) -> dict[str, Parsed]:

@@ -6,7 +6,8 @@ entry checks (:mod:`~cases.exercises.matrices`, :mod:`~cases.exercises.condition
 :mod:`~cases.exercises.checking` collects them in a :class:`CheckResult`, which the CLI
 prints, serialises to JSON and renders as HTML.
 
-A verdict is one of :data:`CORRECT`, :data:`WRONG`, :data:`MISSING`, :data:`NOT_CHECKED`;
+A verdict is one of :data:`CORRECT`, :data:`WRONG`, :data:`MISSING`, :data:`NOT_CHECKED`,
+:data:`UNREADABLE`;
 the method behind it :data:`SYMBOLIC` (decided: a canonical form or ``simplify``) or
 :data:`NUMERIC` (the random samples only).
 """
@@ -16,6 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 CORRECT, WRONG, MISSING, NOT_CHECKED = "correct", "wrong", "missing", "not checked"
+#: an entry whose field could not be read (batch grading reads the other entries of the file)
+UNREADABLE = "unreadable"
 SYMBOLIC, NUMERIC = "symbolic", "numeric only"
 
 
@@ -41,6 +44,7 @@ class EntryResult:
     method: str = ""
     findings: list[Finding] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    seconds: float = 0.0
 
     @property
     def wrong_findings(self) -> list[Finding]:
