@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from cases.exercises.batch import ClassGrades
-from cases.exercises.grading import ScoreRow
+from cases.exercises.grading import ScoreRow, points_text
 
 TEMPLATES = Path(__file__).parent / "html" / "templates"
 
@@ -52,7 +52,7 @@ def class_page(grades: ClassGrades) -> str:
                 if r is None:
                     cells.append({"css": "missing", "text": "", "title": "no row"})
                     continue
-                text = "hand" if r.verdict == "manual" else f"{r.points:g}/{r.max_points:g}"
+                text = "hand" if r.verdict == "manual" else f"{points_text(r.points)}/{points_text(r.max_points)}"
                 cells.append({"css": _css(r), "text": text, "title": f"{r.verdict}: {r.hint}"[:400]})
         shown = []
         for g in files:
@@ -72,6 +72,7 @@ def class_page(grades: ClassGrades) -> str:
                          "ignored": grades.ignored.get(t.student, [])})
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
                              autoescape=jinja2.select_autoescape(["html", "xml"]), undefined=jinja2.StrictUndefined)
+    env.filters["pts"] = points_text
     return env.get_template("class.html").render(
         folder=grades.folder, assignment=grades.assignment, settings=grades.settings.to_json(),
         summary=summary_dict(grades),

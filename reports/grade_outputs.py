@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from cases.exercises.batch import ClassGrades
-from cases.exercises.grading import EXAM, ScoreRow, automatic, round_points, totals
+from cases.exercises.grading import EXAM, ScoreRow, automatic, points_text, round_points, totals
 from refmodel.errors import RobocheckError
 
 MANIFEST = "grade.json"
@@ -101,7 +101,7 @@ def students_csv(grades: ClassGrades) -> str:
         d: dict[str, Any] = {"student": s.student, "score": s.score, "max_score": s.max_score, "percent": s.percent,
                              "files_refused": s.files_refused, "entries_by_hand": s.manual}
         for n, (sc, mx) in s.by_exercise.items():
-            d[n] = f"{sc:g}/{mx:g}"
+            d[n] = f"{points_text(sc)}/{points_text(mx)}"
         rows.append(d)
     return _csv(fields, rows)
 
@@ -136,7 +136,7 @@ def gradescope_results(grades: ClassGrades, student: str, visibility: str = "vis
     by_hand = sum(1 for g in files for r in g.rows if r.verdict == "manual")
     refused = [g.error for g in files if g.error]
     output = (f"robocheck exercise grade ({grades.settings.mode} mode, seed {grades.settings.seed}): "
-              f"{score:g} of {max_score:g} points")
+              f"{points_text(score)} of {points_text(max_score)} points")
     if by_hand:
         output += f"; {by_hand} free-text entr{'y' if by_hand == 1 else 'ies'} graded by hand"
     if refused:

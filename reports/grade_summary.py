@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cases.exercises.batch import ClassGrades
-from cases.exercises.grading import ERROR, MANUAL, automatic, round_points, totals
+from cases.exercises.grading import ERROR, MANUAL, automatic, points_text, round_points, totals
 from cases.exercises.results import CORRECT, MISSING, UNREADABLE, WRONG
 
 #: wrong forms listed per item
@@ -149,8 +149,9 @@ def summary_text(grades: ClassGrades) -> str:
         if e.kind == "text":
             continue
         bad = ", ".join(f"{v} {e.counts[v]}" for v in (WRONG, MISSING, UNREADABLE, ERROR) if e.counts[v])
+        mean = f"{points_text(e.mean_points)}/{points_text(e.max_points)}"
         lines.append(f"  {e.exercise}.{e.entry}: {e.counts[CORRECT]}/{e.graded} right"
-                     + (f" ({bad})" if bad else "") + f", mean {e.mean_points:g}/{e.max_points:g} points")
+                     + (f" ({bad})" if bad else "") + f", mean {mean} points")
         for item, c in sorted(e.wrong_forms.items(), key=lambda kv: -sum(kv[1].values()))[:2]:
             form, n = c.most_common(1)[0]
             lines.append(f"      {item}: wrong {sum(c.values())}x, most often {form!r} ({n}x)")

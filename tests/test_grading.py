@@ -303,3 +303,10 @@ def test_reference_beside_a_custom_exercise_is_its_closed_form(tmp_path: Path) -
             mine = to_sympy(node, table).subs({s: ref.symbols[str(s)] for s in table.values()
                                                if str(s) in ref.symbols})
             assert sp.simplify(mine - M[k // M.shape[1], k % M.shape[1]]) == 0, (spec.key, k, text)
+
+
+def test_points_are_printed_as_people_write_them() -> None:
+    from cases.exercises.grading import points_text
+
+    assert [points_text(x) for x in (0.0, 2.0, 10.0, 100.0, 2.25, 4 / 3, 14.5833333)] == \
+        ["0", "2", "10", "100", "2.25", "1.33", "14.58"]

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import os
 import time
-from collections import Counter
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
@@ -247,11 +246,6 @@ def _run(tasks: list[tuple[AnswerFile, str, GradeSettings]], jobs: int,
             if progress:
                 progress(done, total, tasks[k][0].rel)
     return [r for r in results if r is not None]
-
-
-def verdict_counts(grades: ClassGrades) -> Counter[str]:
-    """How many rows have each verdict."""
-    return Counter(r.verdict for r in grades.rows)
 
 
 __all__ = ["ERROR", "ClassGrades", "GradeSettings", "GradedFile", "grade_class", "grade_file"]

@@ -65,6 +65,11 @@ def round_points(x: float) -> float:
     return round(x + 0.0, 6)
 
 
+def points_text(x: float) -> str:
+    """Points as people write them: at most two decimals, no trailing zeros (2, 2.25, 1.33)."""
+    return f"{x:.2f}".rstrip("0").rstrip(".")
+
+
 def entry_points(spec: EntrySpec, e: EntryResult) -> float:
     """The points of one checked entry (module docstring)."""
     if e.verdict == CORRECT:
