@@ -10,12 +10,17 @@ The literal functions stay the textbook reference; these are what a large cross-
 runs on. Complexity per sample: O(n) for fk, g, bias and tau; O(n^2) for J, B and C
 (against O(n^3) for the literal B and O(n^4) for the literal C).
 
-Batches are processed in chunks of :data:`CHUNK` samples (loops over joints, never over
-samples), which bounds the working memory to a few MB per chunk whatever the batch size.
+Batches are processed in chunks of :func:`chunk_size` samples (:data:`CHUNK` for a 7-joint
+robot; loops over joints, never over samples), which bounds the working memory to a few MB
+per chunk whatever the batch size. A chunk's arrays live in a per-thread
+:class:`refmodel.recursive.Workspace` (:func:`workspace`) reused from chunk to chunk and
+call to call, so that the bench figures need no process-wide allocator setting
+(docs/performance.md, "The library path"); results are always fresh arrays.
 """
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 
 import numpy as np
@@ -29,9 +34,16 @@ from refmodel.kinematics import check_q
 from refmodel.lagrange import RotorModel, check_rotor_model
 from refmodel.robot import Robot
 
-#: Samples per chunk: large enough that numpy's per-call overhead is amortised, small
-#: enough that a chunk's arrays stay in the CPU caches.
+#: Samples per chunk for a 7-joint robot; n joints get CHUNK * 7 // n (:func:`chunk_size`), so
+#: that a chunk's (n, N) arrays have the same size whatever n: large enough that numpy's
+#: per-call overhead is amortised, small enough that the working set stays a few MB.
 CHUNK = 1024
+
+
+def chunk_size(n: int) -> int:
+    """Samples per chunk for a robot of n joints (n = 2: 3584, 7: 1024, 32: 224)."""
+    return max(1, CHUNK * 7 // max(n, 1))
+
 
 _CACHE: dict[tuple[int, str], tuple[Robot, rc.Chain]] = {}
 
@@ -50,18 +62,41 @@ def chain_of(robot: Robot, rotor_model: RotorModel = "full") -> rc.Chain:
     return ch
 
 
-def _run(arrays: list[NDArray], tail: tuple[int, ...], fn: Callable[..., NDArray]) -> NDArray:
-    """``fn(*chunks)`` over the flattened, broadcast batch, chunk by chunk; each chunk is
-    transposed to (n, N) (batch last); ``fn`` returns (N, *tail); result (..., *tail)."""
+_LOCAL = threading.local()
+
+
+def workspace() -> rc.Workspace:
+    """This thread's workspace (threads each get their own: a Dask worker may run tasks in threads)."""
+    ws: rc.Workspace | None = getattr(_LOCAL, "ws", None)
+    if ws is None:
+        ws = _LOCAL.ws = rc.Workspace()
+    return ws
+
+
+def release_workspace() -> None:
+    """Free this thread's workspace (a few MB for the Panda; it is rebuilt on the next call)."""
+    _LOCAL.ws = None
+
+
+def _run(arrays: list[NDArray], tail: tuple[int, ...], fn: Callable[..., None]) -> NDArray:
+    """``fn(ws, dst, *chunks)`` over the flattened, broadcast batch, chunk by chunk; each chunk is
+    transposed to (n, N) (batch last); ``fn`` writes its (N, *tail) result into ``dst`` (a
+    C-contiguous slice of the result); result (..., *tail)."""
     lead = np.broadcast_shapes(*(a.shape[:-1] for a in arrays))
     flat = [np.broadcast_to(a, lead + a.shape[-1:]).reshape(-1, a.shape[-1]) for a in arrays]
     total = flat[0].shape[0]
     dtype = np.result_type(*flat, float)
     out = np.empty((total,) + tail, dtype=dtype)
-    step = CHUNK
+    ws = workspace()
+    step = chunk_size(flat[0].shape[-1])
     for start in range(0, total, step):
         stop = min(start + step, total)
-        out[start:stop] = fn(*(np.ascontiguousarray(a[start:stop].T) for a in flat))
+        chunks = []
+        for i, a in enumerate(flat):
+            c = ws.get(f"input{i}", (a.shape[1], stop - start), a.dtype)
+            np.copyto(c, a[start:stop].T)
+            chunks.append(c)
+        fn(ws, out[start:stop], *chunks)
     return out.reshape(lead + tail)
 
 
@@ -70,12 +105,12 @@ def fk(robot: Robot, q: ArrayLike) -> NDArray:
     q = check_q(robot, q)
     ch = chain_of(robot)
 
-    def one(qT: NDArray) -> NDArray:
-        ee = rc.frames(ch, qT).ee  # (4, 3, N)
-        T = np.zeros((qT.shape[1], 4, 4), dtype=ee.dtype)
+    def one(ws: rc.Workspace, T: NDArray, qT: NDArray) -> None:
+        ee = rc.frames(ch, qT, ws).ee  # (4, 3, N)
+        assert ee is not None
         T[:, :3, :] = np.moveaxis(ee, -1, 0).swapaxes(-1, -2)
+        T[:, 3, :3] = 0.0
         T[:, 3, 3] = 1.0
-        return T
 
     return _run([q], (4, 4), one)
 
@@ -84,7 +119,10 @@ def jacobian(robot: Robot, q: ArrayLike) -> NDArray:
     """Geometric Jacobian J(q) of p_e in base axes, shape (..., 6, n) (as :func:`refmodel.jacobians.jacobian`)."""
     q = check_q(robot, q)
     ch = chain_of(robot)
-    return _run([q], (6, robot.n), lambda qT: rc.jacobian_columns(ch, rc.frames(ch, qT)))
+    def one(ws: rc.Workspace, J: NDArray, qT: NDArray) -> None:
+        rc.jacobian_columns(ch, rc.frames(ch, qT, ws), ws, J)
+
+    return _run([q], (6, robot.n), one)
 
 
 def inertia_matrix(robot: Robot, q: ArrayLike, rotor_model: RotorModel = "full") -> NDArray:
@@ -92,9 +130,9 @@ def inertia_matrix(robot: Robot, q: ArrayLike, rotor_model: RotorModel = "full")
     q = check_q(robot, q)
     ch = chain_of(robot, rotor_model)
 
-    def one(qT: NDArray) -> NDArray:
-        F = rc.frames(ch, qT)
-        return rc.inertia_matrix(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F))
+    def one(ws: rc.Workspace, B: NDArray, qT: NDArray) -> None:
+        F = rc.frames(ch, qT, ws, ee=False)
+        rc.inertia_matrix(ch, F, rc.motion_subspaces(ch, F, ws), rc.inertias(ch, F, ws), ws, B)
 
     return _run([q], (robot.n, robot.n), one)
 
@@ -104,9 +142,9 @@ def coriolis_matrix(robot: Robot, q: ArrayLike, qd: ArrayLike, rotor_model: Roto
     q, qd = check_q(robot, q), check_q(robot, qd, "qd")
     ch = chain_of(robot, rotor_model)
 
-    def one(qT: NDArray, qdT: NDArray) -> NDArray:
-        F = rc.frames(ch, qT)
-        return rc.coriolis_matrix(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F), qdT)
+    def one(ws: rc.Workspace, C: NDArray, qT: NDArray, qdT: NDArray) -> None:
+        F = rc.frames(ch, qT, ws, ee=False)
+        rc.coriolis_matrix(ch, F, rc.motion_subspaces(ch, F, ws), rc.inertias(ch, F, ws), qdT, ws, C)
 
     return _run([q, qd], (robot.n, robot.n), one)
 
@@ -115,16 +153,19 @@ def gravity(robot: Robot, q: ArrayLike) -> NDArray:
     """g(q) = (dU/dq)^T, shape (..., n) (as :func:`refmodel.lagrange.gravity`)."""
     q = check_q(robot, q)
     ch = chain_of(robot)
-    return _run([q], (robot.n,), lambda qT: rc.gravity(ch, rc.frames(ch, qT)))
+    def one(ws: rc.Workspace, g: NDArray, qT: NDArray) -> None:
+        g[...] = rc.gravity(ch, rc.frames(ch, qT, ws, ee=False), ws=ws)
+
+    return _run([q], (robot.n,), one)
 
 
 def _rnea(robot: Robot, rotor_model: RotorModel, arrays: list[NDArray]) -> NDArray:
     """RNEA on (q, qd) or (q, qd, qdd) batches (qdd missing: 0), shape (..., n)."""
     ch = chain_of(robot, rotor_model)
 
-    def one(qT: NDArray, qdT: NDArray, qddT: NDArray | None = None) -> NDArray:
-        F = rc.frames(ch, qT)
-        return rc.rnea(ch, F, rc.motion_subspaces(ch, F), rc.inertias(ch, F), qdT, qddT)
+    def one(ws: rc.Workspace, tau: NDArray, qT: NDArray, qdT: NDArray, qddT: NDArray | None = None) -> None:
+        F = rc.frames(ch, qT, ws, ee=False)
+        tau[...] = rc.rnea(ch, F, rc.motion_subspaces(ch, F, ws), rc.inertias(ch, F, ws), qdT, qddT, ws)
 
     return _run(arrays, (robot.n,), one)
 
@@ -180,8 +221,8 @@ def potential_energy(robot: Robot, q: ArrayLike) -> NDArray:
     ch = chain_of(robot)
     U0 = robot.base_rotor_potential  # rotor 1 is on the fixed base, in none of the augmented bodies
 
-    def one(qT: NDArray) -> NDArray:
-        c = rc.centres_of_mass(ch, rc.frames(ch, qT))  # (n, 3, N)
-        return -np.einsum("k,kaN,a->N", ch.mass, c, ch.gravity) + U0
+    def one(ws: rc.Workspace, U: NDArray, qT: NDArray) -> None:
+        c = rc.centres_of_mass(ch, rc.frames(ch, qT, ws, ee=False), ws)  # (3, n, N)
+        U[...] = -np.einsum("k,akN,a->N", ch.mass, c, ch.gravity) + U0
 
     return _run([q], (), one)

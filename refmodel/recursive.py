@@ -56,21 +56,34 @@ body of inertia I_mi z_i z_i^T on body i-1 driven by k_ri q_i, so (beta_i = k_ri
 
 A rotor of joint 1 sits on the fixed base and only adds its armature.
 
-**Layout.** Batch LAST inside this module: a 3-vector of every body over a chunk of N
-samples is an array (n, 3, N); frames are (n, 4, 3, N), the columns [x, y, z, p] of
-[R | p]. Elementwise work then runs on contiguous length-N rows, a placement is one
-(4, 4) x (4, 3N) matrix product, and the O(n^2) contractions are batched matrix products
-with the batch axis first, which is also the layout of the results. Real or complex
-dtype (complex step) alike. Complexity per sample: O(n) for kinematics, g and RNEA,
-O(n^2) for J, B and C.
+**Layout.** Batch LAST, components FIRST inside this module: a 3-vector of every body over
+a chunk of N samples is an array (3, n, N), a spatial vector (6, n, N), a 3x3 tensor
+(3, 3, n, N); frames are (n, 4, 3, N), the columns [x, y, z, p] of [R | p] (a placement
+is then one (4, 4) x (4, 3N) matrix product). Each component of every body is one
+contiguous (n, N) block, so every elementwise operation (a cross product is 6 products
+and 3 differences) runs on contiguous blocks of n N numbers, about 2.5x faster in numpy
+than on the strided (n, N) slices of an (n, 3, N) layout. The O(n^2) contractions are
+batched matrix products with the batch axis first, which is also the layout of the
+results. Arrays of a chunk come from a :class:`Workspace` reused across chunks. Real or
+complex dtype (complex step) alike. Complexity per sample: O(n) for kinematics, g and
+RNEA, O(n^2) for J, B and C.
+
+**Rotational inertias** in base axes use the principal axes of each body tensor (constant):
+I_c = d_0 1 + sum_{l=1,2} (d_l - d_0) q_l q_l^T with d_0 the smallest principal moment,
+so R I_c R^T = d_0 1 + a_1 a_1^T + a_2 a_2^T with a_l = sqrt(d_l - d_0) R q_l, and with
+Steiner I_O = (d_0 + m c^T c) 1 + a_1 a_1^T + a_2 a_2^T - m c c^T: the vectors a_1, a_2
+and c of every body come from one (3, 4) x (4, 3N) product per body, and each of the six
+distinct entries is three products.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import DTypeLike, NDArray
 
 from refmodel.bodies import augmented_inertials
 from refmodel.lagrange import RotorModel
@@ -85,8 +98,11 @@ class Chain:
     next frame's columns); ``PT_ee`` (4, 4) likewise for the end-effector; ``com_h`` (n, 4):
     centres of mass (c_b, 1) in body frames; ``inertia`` (n, 3, 3): tensors about them in
     body axes (augmented bodies, plus the rotor spin tensors I_m z z^T in the full model);
-    ``mass`` (n,); ``armature`` (n,) k_r^2 I_m; ``rotor_joint`` (r,) joints i >= 1 whose
-    rotor couples in the full model, with ``rotor_beta`` = k_r I_m and ``rotor_k`` = k_r.
+    ``axes_h`` (n, 3, 4): rows (a_1, 0), (a_2, 0), (c_b, 1) in body frames, a_l the scaled
+    principal axes of ``inertia`` (module docstring) and ``inertia_min`` (n,) its smallest
+    principal moment; ``mass`` (n,); ``armature`` (n,) k_r^2 I_m; ``rotor_joint`` (r,)
+    joints i >= 1 whose rotor couples in the full model, with ``rotor_beta`` = k_r I_m and
+    ``rotor_k`` = k_r.
     """
 
     n: int
@@ -95,6 +111,8 @@ class Chain:
     PT_ee: NDArray
     com_h: NDArray
     inertia: NDArray
+    axes_h: NDArray
+    inertia_min: NDArray
     mass: NDArray
     gravity: NDArray
     armature: NDArray
@@ -122,13 +140,22 @@ def chain(robot: Robot, rotor_model: RotorModel) -> Chain:
             joints.append(i)
             beta.append(r.gear_ratio * r.inertia)
             k.append(r.gear_ratio)
+    inertia = 0.5 * (inertia + np.swapaxes(inertia, -1, -2))
+    com_h = np.stack([np.append(np.asarray(b.com, dtype=float), 1.0) for b in bodies])
+    d, Q = np.linalg.eigh(inertia)  # ascending principal moments, axes as columns
+    axes = Q[:, :, 1:] * np.sqrt(np.maximum(d[:, 1:] - d[:, :1], 0.0))[:, None, :]
+    axes_h = np.zeros((n, 3, 4))
+    axes_h[:, :2, :3] = np.swapaxes(axes, 1, 2)
+    axes_h[:, 2] = com_h
     return Chain(
         n=n,
         revolute=robot.is_revolute,
         PT=np.ascontiguousarray(np.stack([np.asarray(j.placement, dtype=float).T for j in robot.joints])),
         PT_ee=np.ascontiguousarray(np.asarray(robot.ee, dtype=float).T),
-        com_h=np.stack([np.append(np.asarray(b.com, dtype=float), 1.0) for b in bodies]),
-        inertia=0.5 * (inertia + np.swapaxes(inertia, -1, -2)),
+        com_h=com_h,
+        inertia=inertia,
+        axes_h=axes_h,
+        inertia_min=d[:, 0].copy(),
         mass=np.array([b.mass for b in bodies], dtype=float),
         gravity=np.asarray(robot.gravity, dtype=float),
         armature=armature,
@@ -139,66 +166,126 @@ def chain(robot: Robot, rotor_model: RotorModel) -> Chain:
     )
 
 
+# ----------------------------------------------------------------------------- workspaces
+
+
+class Workspace:
+    """Scratch arrays reused from chunk to chunk: ``get(name, shape, dtype)`` returns the same
+    memory for the same name and dtype (uninitialised; grown when a larger shape is asked for).
+
+    A chunk's arrays are 0.1-1 MB; allocated afresh for every chunk, glibc serves them from
+    fresh ``mmap`` pages or trims them off the heap when they are freed, and every chunk then
+    page-faults its working memory in again (40-70 % of B and C with glibc's default
+    settings, docs/performance.md "The library path"). Taking them from a workspace that
+    lives across the chunks and calls avoids it without any process-wide setting.
+    Names are unique per live array; B and C, never live at once, share theirs (``"IcS"``,
+    ``"Scols"``, ``"cols"``, ``"nn"``), and ``"s33"`` (3, 3, n, N) is a transient scratch
+    that no function holds across a call. The Panda's workspace is ~6 MB for B, ~15 MB once
+    every function ran (:func:`refmodel.fast.release_workspace` frees it). Not thread-safe:
+    one workspace per thread (:func:`refmodel.fast.workspace`). Every function here takes
+    ``ws=None``: then a fresh one (nothing kept).
+    """
+
+    #: Arrays larger than this (bytes) are not kept: allocated per call, as their first-touch
+    #: cost is small against the work on them, and a huge robot's n x n arrays do not stay.
+    KEEP_MAX = 16 << 20
+
+    def __init__(self) -> None:
+        self._buffers: dict[tuple[str, np.dtype], NDArray] = {}
+
+    def get(self, name: str, shape: tuple[int, ...], dtype: DTypeLike = float) -> NDArray:
+        """A C-contiguous array of ``shape`` and ``dtype``, the same memory on every call for ``name``
+        (valid until the next call for ``name``)."""
+        dt = np.dtype(dtype)
+        size = math.prod(shape)
+        if size * dt.itemsize > self.KEEP_MAX:
+            return np.empty(shape, dtype=dt)
+        key = (name, dt)
+        buf = self._buffers.get(key)
+        if buf is None or buf.size < size:
+            buf = self._buffers[key] = np.empty(size, dtype=dt)
+        return buf[:size].reshape(shape)
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held, in bytes."""
+        return sum(b.nbytes for b in self._buffers.values())
+
+
+def _ws(ws: Workspace | None) -> Workspace:
+    return Workspace() if ws is None else ws
+
+
 # ----------------------------------------------------------------------------- 3-vector algebra
 
 
-def cross(a: NDArray, b: NDArray) -> NDArray:
-    """a x b for vectors on axis -2 (shape (..., 3, N)), broadcasting the other axes."""
-    a0, a1, a2 = a[..., 0, :], a[..., 1, :], a[..., 2, :]
-    b0, b1, b2 = b[..., 0, :], b[..., 1, :], b[..., 2, :]
-    shape = np.broadcast_shapes(a.shape, b.shape)
-    out = np.empty(shape, dtype=np.result_type(a, b))
-    np.subtract(a1 * b2, a2 * b1, out=out[..., 0, :])
-    np.subtract(a2 * b0, a0 * b2, out=out[..., 1, :])
-    np.subtract(a0 * b1, a1 * b0, out=out[..., 2, :])
+def cross(a: NDArray, b: NDArray, out: NDArray | None = None, tmp: NDArray | None = None) -> NDArray:
+    """a x b for vectors on axis 0 (shape (3, ...)), broadcasting the other axes; into ``out``
+    (which must not overlap a or b), with ``tmp`` (the shape of one component) as scratch."""
+    if out is None:
+        out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    if tmp is None:
+        tmp = np.empty(out.shape[1:], dtype=out.dtype)
+    for r, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):  # (a x b)_r = a_i b_j - a_j b_i
+        o = out[r]
+        np.multiply(a[i], b[j], out=o)
+        o -= np.multiply(a[j], b[i], out=tmp)
     return out
 
 
-def dot(a: NDArray, b: NDArray) -> NDArray:
-    """a^T b for vectors on axis -2: shape (..., N)."""
-    return a[..., 0, :] * b[..., 0, :] + a[..., 1, :] * b[..., 1, :] + a[..., 2, :] * b[..., 2, :]
-
-
-def matvec(A: NDArray, x: NDArray) -> NDArray:
-    """A x for 3x3 matrices (..., 3, 3, N) and vectors (..., 3, N)."""
-    return A[..., :, 0, :] * x[..., None, 0, :] + A[..., :, 1, :] * x[..., None, 1, :] \
-        + A[..., :, 2, :] * x[..., None, 2, :]
-
-
-def suffix_sum(x: NDArray, inplace: bool = False) -> NDArray:
-    """Composite over bodies: y_i = sum_{k>=i} x_k along axis 0 (a loop over bodies:
-    np.cumsum along a leading axis is several times slower)."""
-    y = x if inplace else x.copy()
-    for k in range(len(y) - 2, -1, -1):
-        y[k] += y[k + 1]
-    return y
-
-
-def prefix_sum(x: NDArray, inplace: bool = False) -> NDArray:
-    """Along the chain: y_i = sum_{k<=i} x_k along axis 0."""
-    y = x if inplace else x.copy()
-    for k in range(1, len(y)):
-        y[k] += y[k - 1]
-    return y
-
-
-def dot6(a: NDArray, b: NDArray) -> NDArray:
-    """a^T b for 6-vectors on axis 1 of (n, 6, N) arrays: shape (n, N)."""
-    out = a[:, 0] * b[:, 0]
-    for c in range(1, 6):
-        out += a[:, c] * b[:, c]
+def dot(a: NDArray, b: NDArray, out: NDArray | None = None, tmp: NDArray | None = None) -> NDArray:
+    """a^T b for vectors on axis 0: shape a.shape[1:] (into ``out``, ``tmp`` of that shape as scratch)."""
+    out = np.multiply(a[0], b[0], out=out)
+    for c in range(1, len(a)):
+        out += np.multiply(a[c], b[c], out=tmp)
     return out
 
 
-def rows(x: NDArray) -> NDArray:
-    """(n, c, N) -> (N, n, c), contiguous: the body quantities as rows of a batched matrix."""
-    return np.ascontiguousarray(x.transpose(2, 0, 1))
+def matvec(A: NDArray, x: NDArray, out: NDArray | None = None, tmp: NDArray | None = None) -> NDArray:
+    """A x for 3x3 matrices (3, 3, ...) and vectors (3, ...) (into ``out``, ``tmp`` of its shape)."""
+    out = np.multiply(A[:, 0], x[0], out=out)
+    for c in (1, 2):
+        out += np.multiply(A[:, c], x[c], out=tmp)
+    return out
 
 
-def columns(x: NDArray) -> NDArray:
-    """(n, c, N) -> (N, c, n), contiguous: the body quantities as columns (matmul is several
+@functools.lru_cache(maxsize=64)
+def _ones_triangle(n: int, upper: bool) -> NDArray:
+    """The (n, n) matrix of ones on and above (``upper``) or on and below the diagonal."""
+    T = np.triu(np.ones((n, n))) if upper else np.tril(np.ones((n, n)))
+    T.flags.writeable = False
+    return T
+
+
+def suffix_sum(x: NDArray, out: NDArray | None = None) -> NDArray:
+    """Composite over bodies: y_i = sum_{k>=i} x_k along the body axis, -2 (axis 0 of an (n,)
+    array), into ``out`` (not overlapping x). One matrix product by the triangle of ones: a
+    loop over bodies adds strided (c, N) slices, 2-4x slower; np.cumsum along that axis ~5x."""
+    if x.ndim == 1:
+        return np.cumsum(x[::-1])[::-1].copy()
+    return np.matmul(_ones_triangle(x.shape[-2], True), x, out=out)
+
+
+def prefix_sum(x: NDArray, out: NDArray | None = None) -> NDArray:
+    """Along the chain: y_i = sum_{k<=i} x_k along the body axis, -2 (into ``out``, not overlapping x)."""
+    return np.matmul(_ones_triangle(x.shape[-2], False), x, out=out)
+
+
+def rows(x: NDArray, out: NDArray | None = None) -> NDArray:
+    """(c, n, N) -> (N, n, c), contiguous: the body quantities as rows of a batched matrix."""
+    if out is None:
+        return np.ascontiguousarray(x.transpose(2, 1, 0))
+    np.copyto(out, x.transpose(2, 1, 0))
+    return out
+
+
+def columns(x: NDArray, out: NDArray | None = None) -> NDArray:
+    """(c, n, N) -> (N, c, n), contiguous: the body quantities as columns (matmul is several
     times faster on contiguous operands)."""
-    return np.ascontiguousarray(x.transpose(2, 1, 0))
+    if out is None:
+        return np.ascontiguousarray(x.transpose(2, 0, 1))
+    np.copyto(out, x.transpose(2, 0, 1))
+    return out
 
 
 # ----------------------------------------------------------------------------- kinematics
@@ -207,25 +294,24 @@ def columns(x: NDArray) -> NDArray:
 @dataclass
 class Frames:
     """Poses of a chunk: ``X`` (n, 4, 3, N) body frames (columns x, y, z, p in base axes),
-    ``p`` (n, 3, N) joint origins p_{j-1}, ``ee`` (4, 3, N) end-effector frame."""
+    ``z`` (3, n, N) joint axes z_{j-1} (the z column of body j: a joint moves along its z),
+    ``p`` (3, n, N) joint origins p_{j-1}, ``ee`` (4, 3, N) end-effector frame (None when
+    not asked for)."""
 
     X: NDArray
+    z: NDArray
     p: NDArray
-    ee: NDArray
-
-    @property
-    def z(self) -> NDArray:
-        """Joint axes z_{j-1} (n, 3, N): the z column of body j (a joint moves along its z)."""
-        return self.X[:, 2]
+    ee: NDArray | None
 
 
-def frames(ch: Chain, qT: NDArray) -> Frames:
+def frames(ch: Chain, qT: NDArray, ws: Workspace | None = None, ee: bool = True) -> Frames:
     """Direct kinematics X_j = X_{j-1} placement_j Jz(q_j) (Siciliano 2.9) for qT (n, N)."""
+    ws = _ws(ws)
     n, N = qT.shape
     dt = np.result_type(qT, float)
-    X = np.empty((n, 4, 3, N), dtype=dt)
-    tmp = np.empty((3, N), dtype=dt)
-    c, s = np.cos(qT), np.sin(qT)
+    X = ws.get("frames.X", (n, 4, 3, N), dt)
+    sxy, t1 = ws.get("frames.sxy", (2, 3, N), dt), ws.get("frames.t1", (3, N), dt)
+    c, s = np.cos(qT, out=ws.get("frames.cos", (n, N), dt)), np.sin(qT, out=ws.get("frames.sin", (n, N), dt))
     for j in range(n):
         Xj = X[j]
         if j == 0:
@@ -233,42 +319,51 @@ def frames(ch: Chain, qT: NDArray) -> Frames:
         else:  # X_{j-1} placement_j: the columns times placement^T, one matrix product
             np.matmul(ch.PT[j], X[j - 1].reshape(4, 3 * N), out=Xj.reshape(4, 3 * N))
         if ch.revolute[j]:  # columns of R Rz(q): x' = c x + s y, y' = c y - s x
-            np.copyto(tmp, Xj[0])
-            Xj[0] *= c[j]
-            Xj[0] += s[j] * Xj[1]
-            Xj[1] *= c[j]
-            Xj[1] -= np.multiply(s[j], tmp, out=tmp)
+            xy = Xj[:2]  # x and y together: one contiguous (2, 3, N) block
+            np.multiply(s[j], xy, out=sxy)
+            xy *= c[j]
+            xy[0] += sxy[1]
+            xy[1] -= sxy[0]
         else:  # Tz(q): p' = p + q z
-            Xj[3] += qT[j] * Xj[2]
-    p = X[:, 3].copy()  # joint origins: the body origins, less the prismatic travel
-    for k in np.flatnonzero(~ch.revolute):
-        p[k] -= qT[k] * X[k, 2]
-    ee = (ch.PT_ee @ X[-1].reshape(4, 3 * N)).reshape(4, 3, N)
-    return Frames(X, p, ee)
+            Xj[3] += np.multiply(qT[j], Xj[2], out=t1)
+    zp = ws.get("frames.zp", (2, 3, n, N), dt)
+    np.copyto(zp, X[:, 2:4].transpose(1, 2, 0, 3))
+    z, p = zp[0], zp[1]
+    for k in np.flatnonzero(~ch.revolute):  # joint origins: the body origins, less the prismatic travel
+        p[:, k] -= qT[k] * z[:, k]
+    T_ee = (ch.PT_ee @ X[-1].reshape(4, 3 * N)).reshape(4, 3, N) if ee else None
+    return Frames(X, z, p, T_ee)
 
 
-def motion_subspaces(ch: Chain, F: Frames) -> NDArray:
-    """S_j = [z_j; p_j x z_j] (revolute) or [0; z_j] (prismatic), shape (n, 6, N)."""
+def motion_subspaces(ch: Chain, F: Frames, ws: Workspace | None = None) -> NDArray:
+    """S_j = [z_j; p_j x z_j] (revolute) or [0; z_j] (prismatic), shape (6, n, N)."""
+    ws = _ws(ws)
     z = F.z
-    S = np.empty(z.shape[:1] + (6,) + z.shape[2:], dtype=z.dtype)
-    if ch.revolute.all():
-        S[:, :3] = z
-        S[:, 3:] = cross(F.p, z)
-        return S
-    rev = ch.revolute[:, None, None]
-    S[:, :3] = np.where(rev, z, 0.0)
-    S[:, 3:] = np.where(rev, cross(F.p, z), z)
+    _, n, N = z.shape
+    S = ws.get("S", (6, n, N), z.dtype)
+    np.copyto(S[:3], z)
+    cross(F.p, z, out=S[3:], tmp=ws.get("S.t", (n, N), z.dtype))
+    for k in np.flatnonzero(~ch.revolute):
+        S[:3, k] = 0.0
+        S[3:, k] = z[:, k]
     return S
 
 
-def jacobian_columns(ch: Chain, F: Frames) -> NDArray:
-    """Geometric Jacobian of p_e (Siciliano 3.1), shape (N, 6, n): [z x (p_e - p); z] or [z; 0]."""
+def jacobian_columns(ch: Chain, F: Frames, ws: Workspace | None = None, out: NDArray | None = None) -> NDArray:
+    """Geometric Jacobian of p_e (Siciliano 3.1), shape (N, 6, n): [z x (p_e - p); z] or [z; 0]
+    (into ``out``)."""
+    assert F.ee is not None
+    ws = _ws(ws)
     z = F.z
-    rev = ch.revolute[:, None, None]
-    J = np.empty(z.shape[:1] + (6,) + z.shape[2:], dtype=z.dtype)
-    J[:, :3] = np.where(rev, cross(z, F.ee[3][None] - F.p), z)
-    J[:, 3:] = np.where(rev, z, 0.0)
-    return np.ascontiguousarray(np.moveaxis(J, -1, 0).swapaxes(-1, -2))
+    _, n, N = z.shape
+    J = ws.get("J", (6, n, N), z.dtype)
+    r = np.subtract(F.ee[3][:, None, :], F.p, out=ws.get("J.r", (3, n, N), z.dtype))  # p_e - p
+    cross(z, r, out=J[:3], tmp=ws.get("J.t", (n, N), z.dtype))
+    np.copyto(J[3:], z)
+    for k in np.flatnonzero(~ch.revolute):
+        J[:3, k] = z[:, k]
+        J[3:, k] = 0.0
+    return columns(J, out)
 
 
 # ----------------------------------------------------------------------------- inertias
@@ -276,137 +371,205 @@ def jacobian_columns(ch: Chain, F: Frames) -> NDArray:
 
 @dataclass
 class Inertias:
-    """Spatial inertias of the bodies about O in base axes: ``m`` (n,), ``h`` (n, 3, N) = m c,
-    ``I`` (n, 3, 3, N) rotational inertia about O."""
+    """Spatial inertias of the bodies about O in base axes: ``m`` (n,), ``h`` (3, n, N) = m c,
+    ``I`` (3, 3, n, N) rotational inertia about O."""
 
     m: NDArray
     h: NDArray
     I: NDArray
 
-    def apply(self, a: NDArray) -> NDArray:
-        """I a for motions a (n, 6, N): [I_O w + h x u; m u - h x w], shape (n, 6, N)."""
-        w, u = a[:, :3], a[:, 3:]
-        out = np.empty_like(a, dtype=np.result_type(a, self.h))
-        out[:, :3] = matvec(self.I, w) + cross(self.h, u)
-        out[:, 3:] = self.m[:, None, None] * u - cross(self.h, w)
+    def apply(self, a: NDArray, out: NDArray | None = None, ws: Workspace | None = None) -> NDArray:
+        """I a for motions a (6, n, N): [I_O w + h x u; m u - h x w], shape (6, n, N) (into ``out``)."""
+        ws = _ws(ws)
+        w, u = a[:3], a[3:]
+        dt = np.result_type(a, self.h)
+        if out is None:
+            out = np.empty(a.shape, dtype=dt)
+        t3, t1 = ws.get("apply.t3", w.shape, dt), ws.get("apply.t1", w.shape[1:], dt)
+        top, bottom = out[:3], out[3:]
+        matvec(self.I, w, out=top, tmp=t3)
+        top += cross(self.h, u, out=t3, tmp=t1)
+        np.multiply(self.m[:, None], u, out=bottom)
+        bottom -= cross(self.h, w, out=t3, tmp=t1)
         return out
 
-    def composite(self) -> Inertias:
+    def composite(self, ws: Workspace | None = None) -> Inertias:
         """I^c_i = sum_{k>=i} I_k (all in the same frame: plain sums)."""
-        return Inertias(suffix_sum(self.m), suffix_sum(self.h), suffix_sum(self.I))
+        ws = _ws(ws)
+        return Inertias(suffix_sum(self.m), suffix_sum(self.h, ws.get("comp.h", self.h.shape, self.h.dtype)),
+                        suffix_sum(self.I, ws.get("comp.I", self.I.shape, self.I.dtype)))
 
 
-def centres_of_mass(ch: Chain, F: Frames) -> NDArray:
-    """World centres of mass c_k = p_k + R_k c_b (n, 3, N)."""
+def centres_of_mass(ch: Chain, F: Frames, ws: Workspace | None = None) -> NDArray:
+    """World centres of mass c_k = p_k + R_k c_b (3, n, N)."""
+    ws = _ws(ws)
     n, _, _, N = F.X.shape
-    return np.matmul(ch.com_h[:, None, :], F.X.reshape(n, 4, 3 * N)).reshape(n, 3, N)
+    c = ws.get("com.nc", (n, 3, N), F.X.dtype)
+    np.matmul(ch.com_h[:, None, :], F.X.reshape(n, 4, 3 * N), out=c.reshape(n, 1, 3 * N))
+    out = ws.get("com.c", (3, n, N), F.X.dtype)
+    np.copyto(out, c.transpose(1, 0, 2))
+    return out
 
 
-def inertias(ch: Chain, F: Frames) -> Inertias:
-    """Body spatial inertias about O: I_O = R I_c R^T + m (c^T c 1 - c c^T), h = m c."""
+def inertias(ch: Chain, F: Frames, ws: Workspace | None = None) -> Inertias:
+    """Body spatial inertias about O: I_O = R I_c R^T + m (c^T c 1 - c c^T), h = m c, by the
+    principal axes (module docstring)."""
+    ws = _ws(ws)
     n, _, _, N = F.X.shape
-    c = centres_of_mass(ch, F)
-    ax = F.X[:, :3]  # (n, 3 columns l, 3 components, N)
-    A = np.matmul(ch.inertia, ax.reshape(n, 3, 3 * N)).reshape(n, 3, 3, N)  # A[l] = R I_c e_l (col l of R I_c)
-    # R I_c R^T = sum_l (R I_c)[:, l] R[:, l]^T
-    I = A[:, 0, :, None] * ax[:, 0, None, :]
-    tmp = np.empty_like(I)
-    for col in (1, 2):
-        I += np.multiply(A[:, col, :, None], ax[:, col, None, :], out=tmp)
-    h = ch.mass[:, None, None] * c
-    I -= np.multiply(h[:, :, None], c[:, None, :], out=tmp)  # - m c c^T
-    cc = dot(h, c)
+    dt = F.X.dtype
+    G = ws.get("in.G", (n, 3, 3, N), dt)  # a_1, a_2, c of every body
+    np.matmul(ch.axes_h, F.X.reshape(n, 4, 3 * N), out=G.reshape(n, 3, 3 * N))
+    Gc = ws.get("in.Gc", (3, 3, n, N), dt)
+    np.copyto(Gc, G.transpose(1, 2, 0, 3))
+    a1, a2, c = Gc
+    h = np.multiply(ch.mass[:, None], c, out=ws.get("in.h", (3, n, N), dt))
+    I = ws.get("in.I", (3, 3, n, N), dt)
+    t1 = ws.get("in.t1", (n, N), dt)
     for a in range(3):
-        I[:, a, a] += cc  # + m c^T c 1
+        for b in range(a, 3):
+            o = I[a, b]
+            np.multiply(a1[a], a1[b], out=o)
+            o += np.multiply(a2[a], a2[b], out=t1)
+            o -= np.multiply(h[a], c[b], out=t1)  # - m c c^T
+    s = dot(h, c, out=ws.get("in.s", (n, N), dt), tmp=t1)
+    s += ch.inertia_min[:, None]  # (d_0 + m c^T c) 1
+    for a in range(3):
+        I[a, a] += s
+        for b in range(a + 1, 3):
+            np.copyto(I[b, a], I[a, b])
     return Inertias(ch.mass, h, I)
 
 
 # ----------------------------------------------------------------------------- algorithms
 
 
-def _symmetric_from_upper(U: NDArray) -> NDArray:
-    """Matrix (N, n, n) whose upper triangle (diagonal included) is that of U, mirrored."""
-    n = U.shape[-1]
-    upper = np.triu(np.ones((n, n), dtype=bool))
-    return np.where(upper, U, np.swapaxes(U, -1, -2))
+def _symmetric_from_upper(U: NDArray, out: NDArray | None = None) -> NDArray:
+    """Matrix (N, n, n) whose upper triangle (diagonal included) is that of U, mirrored (into ``out``,
+    which must not overlap U; row by row: a masked copy is ~2.5x slower)."""
+    if out is None:
+        out = np.empty_like(U)
+    np.copyto(out, U)
+    for i in range(1, U.shape[-1]):
+        out[:, i, :i] = U[:, :i, i]
+    return out
 
 
-def inertia_matrix(ch: Chain, F: Frames, S: NDArray, Ib: Inertias) -> NDArray:
-    """CRBA (RBDA 6.2): b_ji = S_j^T I^c_i S_i (j <= i) plus rotor terms, shape (N, n, n)."""
-    Fc = Ib.composite().apply(S)  # I^c_i S_i, (n, 6, N)
-    B = _symmetric_from_upper(np.matmul(rows(S), columns(Fc)))
-    idx = np.arange(ch.n)
-    B[:, idx, idx] += ch.armature
+def _add_diagonal(M: NDArray, d: NDArray) -> None:
+    """M[:, i, i] += d[i] for M (N, n, n) (nothing to do where d_i = 0)."""
+    for i in np.flatnonzero(d):
+        M[:, i, i] += d[i]
+
+
+def _gram(L: NDArray, R: NDArray, out: NDArray) -> NDArray:
+    """out[s] = L[s]^T R[s] for columns L (N, c, n) and R (N, c, m): one batched product (BLAS takes
+    the transposed operand as it is; a transposing copy of L to rows would cost more)."""
+    return np.matmul(L.swapaxes(1, 2), R, out=out)
+
+
+def inertia_matrix(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, ws: Workspace | None = None,
+                   out: NDArray | None = None) -> NDArray:
+    """CRBA (RBDA 6.2): b_ji = S_j^T I^c_i S_i (j <= i) plus rotor terms, shape (N, n, n) (into
+    ``out``, C-contiguous)."""
+    ws = _ws(ws)
+    _, n, N = S.shape
+    dt = np.result_type(S, Ib.h)
+    Fc = Ib.composite(ws).apply(S, ws.get("IcS", (6, n, N), dt), ws)  # I^c_i S_i, (6, n, N)
+    U = ws.get("nn", (N, n, n), dt)
+    _gram(columns(S, ws.get("Scols", (N, 6, n), S.dtype)), columns(Fc, ws.get("cols", (N, 6, n), dt)), U)
+    B = _symmetric_from_upper(U, out)
+    _add_diagonal(B, ch.armature)
     if ch.full and len(ch.rotor_joint):
         z = F.z
-        zang = S[:, :3]
+        zang = S[:3]
         for r, i in enumerate(ch.rotor_joint):  # b_ij = b_ji += beta z_i^T z_j, revolute j < i
-            col = ch.rotor_beta[r] * dot(z[i][None], zang[:i])  # (i, N)
+            col = ch.rotor_beta[r] * dot(z[:, i, None], zang[:, :i])  # (i, N)
             B[:, i, :i] += col.T
             B[:, :i, i] += col.T
     return B
 
 
-def gravity(ch: Chain, F: Frames, S: NDArray | None = None, h: NDArray | None = None) -> NDArray:
+def gravity(ch: Chain, F: Frames, S: NDArray | None = None, h: NDArray | None = None,
+            ws: Workspace | None = None) -> NDArray:
     """g_i = S_i^T [-h^c_i x g0; -m^c_i g0] (RNEA with qd = qdd = 0), shape (N, n)."""
+    ws = _ws(ws)
     if S is None:
-        S = motion_subspaces(ch, F)
+        S = motion_subspaces(ch, F, ws)
+    _, n, N = S.shape
+    dt = np.result_type(S, F.X)
     if h is None:
-        h = ch.mass[:, None, None] * centres_of_mass(ch, F)
-    g0 = ch.gravity[:, None]
-    hc = suffix_sum(h)
-    mc = suffix_sum(ch.mass)
-    g = -dot(S[:, :3], cross(hc, g0[None])) - mc[:, None] * dot(S[:, 3:], g0[None])
+        h = np.multiply(ch.mass[:, None], centres_of_mass(ch, F, ws), out=ws.get("g.h", (3, n, N), dt))
+    g0 = ch.gravity[:, None, None]
+    hc = suffix_sum(h, ws.get("g.hc", (3, n, N), dt))
+    t1 = ws.get("g.t1", (n, N), dt)
+    g = dot(S[:3], cross(hc, g0, out=ws.get("g.t3", (3, n, N), dt), tmp=t1), out=ws.get("g.g", (n, N), dt), tmp=t1)
+    np.negative(g, out=g)
+    b = dot(S[3:], g0, out=ws.get("g.b", (n, N), dt), tmp=t1)
+    b *= suffix_sum(ch.mass)[:, None]
+    g -= b  # -S_ang^T (h^c x g0) - m^c S_lin^T g0
     return np.ascontiguousarray(g.T)
 
 
-def velocities(S: NDArray, qdT: NDArray) -> tuple[NDArray, NDArray]:
-    """Body velocities v_k = sum_{j<=k} S_j qd_j and Psi_j = v_j x S_j, each (n, 6, N)."""
-    v = prefix_sum(S * qdT[:, None, :], inplace=True)
-    return v, motion_cross(v, S)
+def velocities(S: NDArray, qdT: NDArray, ws: Workspace | None = None) -> tuple[NDArray, NDArray]:
+    """Body velocities v_k = sum_{j<=k} S_j qd_j and Psi_j = v_j x S_j, each (6, n, N)."""
+    ws = _ws(ws)
+    dt = np.result_type(S, qdT)
+    v = prefix_sum(np.multiply(S, qdT, out=ws.get("vel.Sqd", S.shape, dt)), ws.get("vel.v", S.shape, dt))
+    return v, motion_cross(v, S, ws.get("vel.Psi", S.shape, dt), ws)
 
 
-def motion_cross(v: NDArray, m: NDArray) -> NDArray:
-    """v x m = [w x m_w; w x m_u + u x m_w] for motions on axis -2 (size 6)."""
-    w, u = v[..., :3, :], v[..., 3:, :]
-    mw, mu = m[..., :3, :], m[..., 3:, :]
-    out = np.empty(np.broadcast_shapes(v.shape, m.shape), dtype=np.result_type(v, m))
-    out[..., :3, :] = cross(w, mw)
-    out[..., 3:, :] = cross(w, mu) + cross(u, mw)
+def motion_cross(v: NDArray, m: NDArray, out: NDArray | None = None, ws: Workspace | None = None) -> NDArray:
+    """v x m = [w x m_w; w x m_u + u x m_w] for motions on axis 0 (size 6) (into ``out``)."""
+    ws = _ws(ws)
+    w, u = v[:3], v[3:]
+    mw, mu = m[:3], m[3:]
+    if out is None:
+        out = np.empty(np.broadcast_shapes(v.shape, m.shape), dtype=np.result_type(v, m))
+    t3, t1 = ws.get("mf.t3", out[3:].shape, out.dtype), ws.get("mf.t1", out.shape[1:], out.dtype)
+    cross(w, mw, out=out[:3], tmp=t1)
+    lin = cross(w, mu, out=out[3:], tmp=t1)
+    lin += cross(u, mw, out=t3, tmp=t1)
     return out
 
 
-def force_cross(v: NDArray, f: NDArray) -> NDArray:
-    """v x* f = [w x n + u x f; w x f] for a motion v and a force f = [n; f]."""
-    w, u = v[..., :3, :], v[..., 3:, :]
-    fn, ff = f[..., :3, :], f[..., 3:, :]
-    out = np.empty(np.broadcast_shapes(v.shape, f.shape), dtype=np.result_type(v, f))
-    out[..., :3, :] = cross(w, fn) + cross(u, ff)
-    out[..., 3:, :] = cross(w, ff)
+def force_cross(v: NDArray, f: NDArray, out: NDArray | None = None, ws: Workspace | None = None) -> NDArray:
+    """v x* f = [w x n + u x f; w x f] for a motion v and a force f = [n; f] (into ``out``)."""
+    ws = _ws(ws)
+    w, u = v[:3], v[3:]
+    fn, ff = f[:3], f[3:]
+    if out is None:
+        out = np.empty(np.broadcast_shapes(v.shape, f.shape), dtype=np.result_type(v, f))
+    t3, t1 = ws.get("mf.t3", out[3:].shape, out.dtype), ws.get("mf.t1", out.shape[1:], out.dtype)
+    ang = cross(w, fn, out=out[:3], tmp=t1)
+    ang += cross(u, ff, out=t3, tmp=t1)
+    cross(w, ff, out=out[3:], tmp=t1)
     return out
 
 
-def rnea(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray, qddT: NDArray | None) -> NDArray:
+def rnea(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray, qddT: NDArray | None,
+         ws: Workspace | None = None) -> NDArray:
     """tau = B qdd + C qd + g by RNEA (RBDA 5.3), rotors included; ``qddT`` None means 0. (N, n)."""
-    v, Psi = velocities(S, qdT)
-    acc = Psi * qdT[:, None, :]
+    ws = _ws(ws)
+    v, Psi = velocities(S, qdT, ws)
+    dt = np.result_type(v, Ib.h, qddT if qddT is not None else v)
+    acc = np.multiply(Psi, qdT, out=ws.get("rnea.acc", S.shape, dt))
     if qddT is not None:
-        acc += S * qddT[:, None, :]
-    a = prefix_sum(acc, inplace=True)
-    a[:, 3:] -= ch.gravity[None, :, None]  # a_0 = [0; -g0]: gravity as a base acceleration
-    f = Ib.apply(a) + force_cross(v, Ib.apply(v))
+        acc += np.multiply(S, qddT, out=ws.get("rnea.t", S.shape, dt))
+    a = prefix_sum(acc, ws.get("rnea.a", S.shape, dt))
+    a[3:] -= ch.gravity[:, None, None]  # a_0 = [0; -g0]: gravity as a base acceleration
+    f = Ib.apply(a, ws.get("rnea.f", S.shape, dt), ws)
+    f += force_cross(v, Ib.apply(v, ws.get("rnea.Iv", S.shape, dt), ws), ws.get("rnea.t", S.shape, dt), ws)
     tau_rotor = None
     if ch.full and len(ch.rotor_joint):
         i = ch.rotor_joint
-        beta = ch.rotor_beta[:, None, None]
-        z_i = F.z[i]
-        w_p = v[i - 1, :3]  # angular velocity of the parent body i-1
-        reaction = qdT[i][:, None, :] * cross(w_p, z_i)
+        beta = ch.rotor_beta[:, None]
+        z_i = F.z[:, i]
+        w_p = v[:3, i - 1]  # angular velocity of the parent body i-1
+        reaction = qdT[i] * cross(w_p, z_i)
         if qddT is not None:
-            reaction += qddT[i][:, None, :] * z_i
-        f[i - 1, :3] += beta * reaction
-        tau_rotor = ch.rotor_beta[:, None] * dot(z_i, a[i - 1, :3])  # k_r qdd_i part: the armature below
-    tau = dot6(S, suffix_sum(f, inplace=True))  # (n, N)
+            reaction += qddT[i] * z_i
+        f[:3, i - 1] += beta * reaction
+        tau_rotor = ch.rotor_beta[:, None] * dot(z_i, a[:3, i - 1])  # k_r qdd_i part: the armature below
+    tau = dot(S, suffix_sum(f, ws.get("rnea.fc", S.shape, dt)))  # (n, N)
     if qddT is not None:
         tau += ch.armature[:, None] * qddT
     if tau_rotor is not None:
@@ -414,46 +577,64 @@ def rnea(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray, qddT: NDA
     return np.ascontiguousarray(tau.T)
 
 
-def coriolis_matrix(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray) -> NDArray:
-    """Christoffel-consistent C(q, qd) by the body factorisation (module docstring), (N, n, n)."""
-    v, Psi = velocities(S, qdT)
-    w, u = v[:, :3], v[:, 3:]
+def coriolis_matrix(ch: Chain, F: Frames, S: NDArray, Ib: Inertias, qdT: NDArray, ws: Workspace | None = None,
+                    out: NDArray | None = None) -> NDArray:
+    """Christoffel-consistent C(q, qd) by the body factorisation (module docstring), (N, n, n)
+    (into ``out``, C-contiguous)."""
+    ws = _ws(ws)
+    v, Psi = velocities(S, qdT, ws)
+    _, n, N = S.shape
+    dt = np.result_type(v, Ib.h)
+    w, u = v[:3], v[3:]
     h, I = Ib.h, Ib.I
+    t3, t1 = ws.get("C.t3", (3, n, N), dt), ws.get("C.t1", (n, N), dt)
     # momentum [k; l] = I v and X = W I - I W - (U H + H U) of every body
-    k = matvec(I, w) + cross(h, u)
-    l = Ib.m[:, None, None] * u - cross(h, w)
-    At = cross(w[:, None], I)  # At[:, s] = w x I[:, s] = column s of W I (I symmetric)
-    X = At + np.swapaxes(At, 1, 2)  # W I - I W = A + A^T
-    X -= u[:, :, None] * h[:, None, :] + h[:, :, None] * u[:, None, :]
-    uh2 = 2.0 * dot(u, h)
+    k = matvec(I, w, out=ws.get("C.k", (3, n, N), dt), tmp=t3)
+    k += cross(h, u, out=t3, tmp=t1)
+    l = np.multiply(Ib.m[:, None], u, out=ws.get("C.l", (3, n, N), dt))
+    l -= cross(h, w, out=t3, tmp=t1)
+    At = cross(w[:, None], I, out=ws.get("C.At", (3, 3, n, N), dt), tmp=ws.get("C.t33", (3, n, N), dt))  # W I
+    At -= np.multiply(u[:, None], h[None], out=ws.get("s33", (3, 3, n, N), dt))  # less P, U H + H U = P + P^T
+    X = np.add(At, np.swapaxes(At, 0, 1), out=ws.get("C.X", (3, 3, n, N), dt))  # W I - I W = At + At^T
+    uh2 = dot(u, h, out=ws.get("C.uh", (n, N), dt), tmp=t1)
+    uh2 *= 2.0
     for a in range(3):
-        X[:, a, a] += uh2
+        X[a, a] += uh2
     if ch.full and len(ch.rotor_joint):  # rotor momentum beyond the rigid spin tensor
         i = ch.rotor_joint
-        k[i - 1] += ch.rotor_beta[:, None, None] * qdT[i][:, None, :] * F.z[i]
-    Ic = Ib.composite()
-    Xc, kc, lc = suffix_sum(X, True), suffix_sum(k, True), suffix_sum(l, True)
-    zang, slin = S[:, :3], S[:, 3:]
-    Xz = 0.5 * matvec(Xc, zang)
-    kz = 0.5 * cross(kc, zang)
-    f1 = Ic.apply(Psi)
-    f1[:, :3] += Xz - kz  # B^c S: [T^c z; -l^c x z], T^c = 1/2 X^c - 1/2 [k^c]x
-    f1[:, 3:] -= cross(lc, zang)
-    f2 = Ic.apply(S)
-    f3 = Xz + kz + cross(lc, slin)  # angular part of B^cT S: T^cT z + l^c x s
-    upper: NDArray = np.matmul(rows(S), columns(f1))  # [j, i] = S_j^T f1_i
-    lower_rows = np.concatenate([f2, f3], axis=1)  # (n, 9, N)
-    lower_cols = np.concatenate([Psi, zang], axis=1)
-    lower: NDArray = np.matmul(rows(lower_rows), columns(lower_cols))  # [i, j]
-    n = ch.n
-    C: NDArray = np.where(np.triu(np.ones((n, n), dtype=bool)), upper, lower)
+        k[:, i - 1] += ch.rotor_beta[:, None] * qdT[i] * F.z[:, i]
+    Ic = Ib.composite(ws)
+    Xc = suffix_sum(X, At)  # At is spent
+    kc, lc = suffix_sum(k, ws.get("C.kc", k.shape, dt)), suffix_sum(l, ws.get("C.lc", l.shape, dt))
+    zang, slin = S[:3], S[3:]
+    Xz = matvec(Xc, zang, out=ws.get("C.Xz", (3, n, N), dt), tmp=t3)
+    Xz *= 0.5
+    kz = cross(kc, zang, out=ws.get("C.kz", (3, n, N), dt), tmp=t1)
+    kz *= 0.5
+    f1 = Ic.apply(Psi, ws.get("C.f1", (6, n, N), dt), ws)
+    f1[:3] += np.subtract(Xz, kz, out=t3)  # B^c S: [T^c z; -l^c x z], T^c = 1/2 X^c - 1/2 [k^c]x
+    f1[3:] -= cross(lc, zang, out=t3, tmp=t1)
+    lower_left = ws.get("C.lleft", (N, 9, n), dt)  # columns [I^c_i S_i; angular part of B^cT_i S_i]
+    columns(Ic.apply(S, ws.get("IcS", (6, n, N), dt), ws), lower_left[:, :6])
+    f3 = np.add(Xz, kz, out=Xz)  # angular part of B^cT S: T^cT z + l^c x s
+    f3 += cross(lc, slin, out=t3, tmp=t1)
+    columns(f3, lower_left[:, 6:])
+    lower_cols = ws.get("C.lcols", (N, 9, n), dt)  # columns [Psi_j; z_j]
+    columns(Psi, lower_cols[:, :6])
+    columns(zang, lower_cols[:, 6:])
+    C = np.empty((N, n, n), dtype=dt) if out is None else out
+    _gram(columns(S, ws.get("Scols", (N, 6, n), S.dtype)), columns(f1, ws.get("cols", (N, 6, n), dt)),
+          C)  # upper triangle: [j, i] = S_j^T f1_i
+    lower = _gram(lower_left, lower_cols, ws.get("nn", (N, n, n), dt))  # [i, j], i > j
+    for row in range(1, n):
+        C[:, row, :row] = lower[:, row, :row]
     if ch.full and len(ch.rotor_joint):
         z = F.z
-        psi_w = Psi[:, :3]
+        psi_w = Psi[:3]
         for r, i in enumerate(ch.rotor_joint):
             beta = ch.rotor_beta[r]
-            t = 0.5 * beta * cross(w[i - 1], z[i])  # (3, N)
-            tz = dot(t[None], zang[:i])  # (i, N)
-            C[:, i, :i] += (beta * dot(z[i][None], psi_w[:i]) + tz).T
+            t = 0.5 * beta * cross(w[:, i - 1], z[:, i])  # (3, N)
+            tz = dot(t[:, None], zang[:, :i])  # (i, N)
+            C[:, i, :i] += (beta * dot(z[:, i, None], psi_w[:, :i]) + tz).T
             C[:, :i, i] += tz.T
     return C

@@ -62,6 +62,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default="robocheck-report",
                      help="output folder: new, empty, or a report folder (default ./robocheck-report)")
     run.add_argument("--resume", action="store_true", help="complete an interrupted run in --out")
+    run.add_argument("--workers", type=int, metavar="N",
+                     help="check the robots on a local Dask cluster of N worker processes (same results)")
+    run.add_argument("--scheduler", metavar="ADDRESS",
+                     help="check the robots on an existing Dask cluster, e.g. tcp://10.0.0.5:8786 (same results)")
     run.add_argument("--properties", action="store_true",
                      help="also run the property suite (cases.properties) on the engines and report it")
     run.add_argument("--properties-profile", default="ci", choices=("dev", "ci", "thorough"),
@@ -182,12 +186,16 @@ def cmd_run(args: argparse.Namespace) -> int:
         from reports.property_suite import check_available
 
         check_available()  # before anything is written (exit 2)
+    from reports.distributed import check_cluster_options
+
+    check_cluster_options(args.workers, args.scheduler)
     if not args.out.strip():
         from reports.vectors import UsageError
 
         raise UsageError("--out: empty path")
     out = Path(args.out)
-    summary = run(settings, out, resume=args.resume, properties=args.properties_profile if args.properties else None)
+    summary = run(settings, out, resume=args.resume, properties=args.properties_profile if args.properties else None,
+                  workers=args.workers, scheduler=args.scheduler)
     print_summary(summary, out)
     props_failed = False
     if args.properties:

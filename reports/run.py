@@ -37,6 +37,8 @@ import hashlib
 import json
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -275,18 +277,24 @@ def _subquantities(quantities: tuple[str, ...]) -> list[str]:
 
 
 def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True,
-        properties: str | None = None) -> dict[str, Any]:
+        properties: str | None = None, workers: int | None = None, scheduler: str | None = None) -> dict[str, Any]:
     """Compute (or complete, with ``resume``) the run into ``out``; returns the summary.
 
     ``properties``: also run the property suite on the engines under this Hypothesis profile
     (:func:`reports.property_suite.run_suite`; always re-run, also on ``resume``).
+    ``workers`` / ``scheduler``: check the robots on a local Dask cluster of that many
+    processes, or on the cluster at that address (:mod:`reports.distributed`); the results
+    are the same as in this process.
     """
     from reports.allocator import keep_freed_memory
+    from reports.distributed import check_cluster_options
 
+    check_cluster_options(workers, scheduler)
     keep_freed_memory()  # the batched reference's temporaries are reused, not page-faulted (docs/performance.md)
-    keep = prepare_out(out, settings, resume)
-    t0 = time.perf_counter()
-    fresh = _check_robots(out, settings, keep, t0)
+    with _cluster(workers, scheduler) as client:  # connected (or refused) before anything is written
+        keep = prepare_out(out, settings, resume)
+        t0 = time.perf_counter()
+        fresh = _check_robots(out, settings, keep, t0, client)
     props = None
     if properties:
         from reports.property_suite import run_suite
@@ -295,39 +303,71 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     return assemble(out, settings, duration=time.perf_counter() - t0, html=html, properties=props, parts=fresh)
 
 
-def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float) -> dict[int, Part]:
-    """Check the robots one at a time, each written as its part; with ``keep`` (a resumed run),
-    a robot whose part is there and intact (:func:`reports.parts.kept_part`) is kept, a damaged
-    one recomputed. Returns every part in memory (computed or kept), so that none is read twice."""
+@contextmanager
+def _cluster(workers: int | None, scheduler: str | None) -> Iterator[Any]:
+    """The Dask client of ``--workers`` / ``--scheduler`` (None without either)."""
+    if workers is None and scheduler is None:
+        yield None
+        return
+    from reports.distributed import cluster_client
+
+    with cluster_client(workers, scheduler) as client:
+        yield client
+
+
+def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float, client: Any = None) -> dict[int, Part]:
+    """Check the robots, each written as its part when it is done; with ``keep`` (a resumed
+    run), a robot whose part is there and intact (:func:`reports.parts.kept_part`) is kept, a
+    damaged one recomputed. With a Dask ``client`` the robots to compute are checked on its
+    cluster (:mod:`reports.distributed`), else here one at a time. Returns every part in memory (computed or kept), so
+    that none is read twice."""
     total = len(settings.robots)
     parts: dict[int, Part] = {}
     stamp = settings.stamp()
+    todo = []
     for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots))):
         if keep:
             part, problem = kept_part(out, i, stamp, label)
             if part is not None:
                 parts[i] = part
-                _progress(i + 1, total, f"{label} (kept)", t0)
                 continue
             if problem:
                 print(f"robocheck: note: {problem}: recomputed", file=sys.stderr)
-        _progress(i, total, label, t0)
-        rows, notes = _check_or_error_row(spec, settings, label)
-        parts[i] = write_part(out, i, rows, notes, stamp)
+        todo.append((i, spec, label))
+    if len(parts):
+        _progress(len(parts), total, "kept", t0)
+
+    def done(i: int, result: tuple[pd.DataFrame, dict[str, Any]]) -> None:
+        parts[i] = write_part(out, i, result[0], result[1], stamp)
+        _progress(len(parts), total, str(result[1].get("robot", "")), t0)
+
+    if client is not None:
+        from reports.distributed import check_robots_on
+
+        check_robots_on(client, todo, check_robot_part, settings, done)
+    else:
+        for i, spec, label in todo:
+            _progress(len(parts), total, label, t0)
+            done(i, check_robot_part(spec, settings, label))
     _progress(total, total, "done", t0)
     return parts
 
 
-def _check_or_error_row(spec: str, settings: RunSettings, label: str) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """:func:`check_one_robot`; a robot failing to load or crashing gives one error row instead."""
+def check_robot_part(spec: str, settings: RunSettings, label: str) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """:func:`check_one_robot`; a robot failing to load or crashing gives one error row instead
+    (the task of a run, in this process or on a Dask worker)."""
     try:
         return check_one_robot(spec, settings, label)
     except Exception as e:  # the run goes on
-        msg = f"{type(e).__name__}: {e}".splitlines()[0]
-        rows = pd.DataFrame([{"robot": label, "engine": "(robot)", "build": "", "quantity": "build",
-                              "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
-                              "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
-        return rows, {"robot": label, "error": msg, "localisation": {}}
+        return error_part(label, settings, f"{type(e).__name__}: {e}".splitlines()[0])
+
+
+def error_part(label: str, settings: RunSettings, msg: str) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """The part of a robot that could not be checked: one error row saying why."""
+    rows = pd.DataFrame([{"robot": label, "engine": "(robot)", "build": "", "quantity": "build",
+                          "sample": -1, "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan,
+                          "verdict": tp.ERROR, "seed": settings.seed, "message": msg}], columns=COLUMNS)
+    return rows, {"robot": label, "error": msg, "localisation": {}}
 
 
 def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True,

@@ -15,6 +15,8 @@ every bundled robot (textbook files and the example-robot-data URDFs), in both r
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 import pytest
 from test_dynamics_identities import random_robot
@@ -137,6 +139,29 @@ def test_chunks_leading_axes_and_single_configurations(monkeypatch):
     assert fast.fk(robot, q[0]).shape == (4, 4)
     np.testing.assert_allclose(fast.fk(robot, q[0]), whole["fk"][0], rtol=0, atol=1e-15)
     assert fast.coriolis_matrix(robot, q[0], qd).shape == (20, robot.n, robot.n)  # q broadcast against qd
+
+
+def test_workspaces_never_leak_into_results_or_across_threads(monkeypatch):
+    """Chunks reuse a per-thread workspace: a result is not overwritten by the next call, and
+    threads running at once (numpy releases the GIL) each get their own workspace."""
+    robot = RANDOM[3]
+    batches = [states(robot, k=30, seed=s) for s in range(4)]
+
+    def both(b):
+        return fast.inertia_matrix(robot, b[0]), fast.coriolis_matrix(robot, b[0], b[1]), fast.bias(robot, b[0], b[1])
+
+    expected = [both(b) for b in batches]
+    first = fast.inertia_matrix(robot, batches[0][0])
+    fast.inertia_matrix(robot, batches[1][0])
+    np.testing.assert_array_equal(first, expected[0][0])
+    monkeypatch.setattr(fast, "CHUNK", 4)  # many chunks: the threads interleave
+    with ThreadPoolExecutor(4) as pool:
+        for got, want in zip(pool.map(both, batches * 3), expected * 3):
+            for g, w in zip(got, want):
+                assert_close(g, w)
+    assert fast.workspace() is fast.workspace()
+    fast.release_workspace()
+    assert_close(fast.inertia_matrix(robot, batches[0][0]), expected[0][0])
 
 
 def test_arguments_are_checked():

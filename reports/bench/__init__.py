@@ -16,7 +16,12 @@ Sections printed (docs/performance.md explains the figures):
 4. peak resident memory (VmHWM of a fresh subprocess) of the batched reference evaluating every
    quantity on N = 100,000 Panda states, and of the whole cross-check on them
    (:mod:`reports.bench.memory`);
-5. the performance targets (docs/performance.md) with PASS/FAIL (:mod:`reports.bench.targets`).
+5. the library path: refmodel.fast's batched B and C against Pinocchio's crba and
+   computeCoriolisMatrix per call, in fresh interpreters with glibc's default allocator
+   settings (as a notebook, the pytest plugin or a Dask worker) and with the thresholds
+   raised, side by side (:mod:`reports.bench.library_path`, also runnable alone);
+6. the performance targets (docs/performance.md) with PASS/FAIL (:mod:`reports.bench.targets`,
+   and the library-path targets of :mod:`reports.bench.library_path`).
 
 Every time is the minimum over ``--repeat`` runs (fewer when one run exceeds a few seconds),
 measured with time.perf_counter (:mod:`reports.bench.measure`). The command itself (options,

@@ -187,6 +187,7 @@ def check_options(args: argparse.Namespace, cfg: dict[str, Any]) -> None:
 def main(args: argparse.Namespace) -> int:
     """Run every section, print its table, and the targets; the exit code."""
     from reports.bench.end_to_end import end_to_end_section
+    from reports.bench.library_path import library_path_section, side_by_side, verdicts
     from reports.bench.memory import memory_section
     from reports.bench.per_configuration import chains_section, growth_exponents, panda_section
     from reports.bench.targets import targets
@@ -216,7 +217,10 @@ def main(args: argparse.Namespace) -> int:
     print_run(run)
     mem = memory_section(cfg)
     print_memory(mem)
-    results = targets(panda, exps, run, mem)
+    lib = library_path_section(cfg)
+    print(side_by_side(lib))
+    print()
+    results = targets(panda, exps, run, mem) + verdicts(lib)
     rows = [[t, m, "PASS" if ok else "FAIL" if ok is not None else "n/a"] for t, m, ok in results]
     print(table(f"Targets{' - quick run, not meaningful' if quick else ''}", ["target", "measured", ""], rows))
     print(f"bench took {time.perf_counter() - t0:.0f} s; load average at the start {env['load average']}, "
@@ -227,6 +231,7 @@ def main(args: argparse.Namespace) -> int:
         Path(args.json).write_text(finite_json_text({"config": cfg, "environment": env, "panda": panda,
                                                      "chains": {str(k): v for k, v in chains.items()},
                                                      "exponents": exps, "run": run, "memory": mem,
+                                                     "library_path": lib,
                                                      "targets": [list(r) for r in results]}))
     failed = any(ok is False for _, _, ok in results)
     return 1 if failed and args.strict else 0

@@ -1,0 +1,111 @@
+"""``robocheck run --workers N`` / ``--scheduler ADDRESS``: the robots of a run checked on a
+Dask cluster (Dask distributed, not a home-made scheduler).
+
+A task is one robot of the run: its settings and its robot spec are sent (never states: the
+worker draws them from the run's seed, as a single process does), and it returns the robot's
+rows and notes (:func:`reports.run.check_robot_part`). The client writes each robot's part
+(:mod:`reports.parts`) as soon as its task finishes, so parts stay the unit of
+``--resume``: a client killed mid-run keeps every part it wrote, and a resumed run (on a
+cluster or not) submits only the missing robots. A worker killed mid-task loses nothing: the
+scheduler reschedules its tasks on the other workers (a task that kills
+:data:`ALLOWED_FAILURES` workers is reported as an error row of its robot).
+
+The results are byte-identical to a single-process run of the same settings: every robot's
+rows depend only on the settings and the robot, the parts are written by the same code, and
+the result files are assembled from them in the run's order.
+
+``--workers N`` starts a local cluster of N worker processes with one thread each (the
+numerics are vectorised; a second thread would only compete for the core); each worker sets
+the allocator of the batched numerics as ``robocheck run`` does (:mod:`reports.allocator`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, Any
+
+from refmodel.errors import RobocheckError
+
+if TYPE_CHECKING:
+    from distributed import Client
+
+#: How often the scheduler may lose a robot's task with the worker running it before giving up.
+ALLOWED_FAILURES = 3
+MAX_WORKERS = 256
+
+
+class ClusterError(RobocheckError, ValueError):
+    """--workers / --scheduler that cannot give a cluster (exit code 2, nothing written)."""
+
+
+def check_cluster_options(workers: int | None, scheduler: str | None) -> None:
+    """Refuse bad cluster options before anything is written."""
+    if workers is not None and scheduler is not None:
+        raise ClusterError("--workers and --scheduler: give one (a local cluster of N processes, or an existing one)")
+    if workers is not None and not 1 <= workers <= MAX_WORKERS:
+        raise ClusterError(f"--workers: expected 1..{MAX_WORKERS} worker processes, got {workers}")
+    if scheduler is not None and not scheduler.strip():
+        raise ClusterError("--scheduler: empty address (e.g. tcp://10.0.0.5:8786)")
+    if workers is not None or scheduler is not None:
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            raise ClusterError("--workers/--scheduler need Dask distributed: pip install 'dask[distributed]'") \
+                from None
+
+
+def _worker_setup() -> bool:
+    from reports.allocator import keep_freed_memory
+
+    return keep_freed_memory()
+
+
+@contextmanager
+def cluster_client(workers: int | None, scheduler: str | None) -> Iterator[Client]:
+    """A client of a local cluster of ``workers`` processes, or of the cluster at ``scheduler``."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
+                          "distributed.worker.daemon": False}):
+        if scheduler is not None:
+            try:
+                client = Client(scheduler, timeout=10)
+            except (OSError, TimeoutError, ValueError) as e:
+                raise ClusterError(f"--scheduler: cannot connect to {scheduler!r}: {e}") from None
+            cluster = None
+        else:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=40)
+            client = Client(cluster)
+        try:
+            client.register_worker_callbacks(_worker_setup)
+            yield client
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def check_robots_on(client: Client, todo: Sequence[tuple[int, str, str]], task: Callable[..., Any],
+                    settings: Any, done: Callable[[int, Any], None]) -> None:
+    """Submit ``task(spec, settings, label)`` for every (index, spec, label) of ``todo`` and call
+    ``done(index, result)`` in the client as each finishes (in completion order). A task whose
+    workers kept dying (Dask's KilledWorker) gives ``task``'s own error result for that robot."""
+    from distributed import as_completed
+
+    futures = {client.submit(task, spec, settings, label, key=f"robot-{i}-{label}-{time.time_ns()}",
+                             pure=False): (i, spec, label)
+               for i, spec, label in todo}
+    for fut in as_completed(list(futures)):
+        i, _spec, label = futures[fut]
+        try:
+            result = fut.result()
+        except Exception as e:  # KilledWorker, a lost scheduler connection: the robot's error row
+            from reports.run import error_part
+
+            result = error_part(label, settings, f"the Dask task failed: {type(e).__name__}: {e}")
+        done(i, result)
+        fut.release()
