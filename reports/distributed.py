@@ -3,7 +3,7 @@ Dask cluster (Dask distributed, not a home-made scheduler).
 
 A task is one robot of the run: its settings and its robot spec are sent (never states: the
 worker draws them from the run's seed, as a single process does), and it returns the robot's
-rows and notes (:func:`reports.run.check_robot_part`). The client writes each robot's part
+rows and notes (``reports.run.check_robot_part``). The client writes each robot's part
 (:mod:`reports.parts`) as soon as its task finishes, so parts stay the unit of
 ``--resume``: a client killed mid-run keeps every part it wrote, and a resumed run (on a
 cluster or not) submits only the missing robots. A worker killed mid-task loses nothing: the
@@ -90,10 +90,10 @@ def cluster_client(workers: int | None, scheduler: str | None) -> Iterator[Clien
 
 
 def check_robots_on(client: Client, todo: Sequence[tuple[int, str, str]], task: Callable[..., Any],
-                    settings: Any, done: Callable[[int, Any], None]) -> None:
+                    settings: Any, done: Callable[[int, Any], None], failed: Callable[[str, str], Any]) -> None:
     """Submit ``task(spec, settings, label)`` for every (index, spec, label) of ``todo`` and call
     ``done(index, result)`` in the client as each finishes (in completion order). A task whose
-    workers kept dying (Dask's KilledWorker) gives ``task``'s own error result for that robot."""
+    workers kept dying (Dask's KilledWorker) gives ``failed(label, why)`` for that robot."""
     from distributed import as_completed
 
     futures = {client.submit(task, spec, settings, label, key=f"robot-{i}-{label}-{time.time_ns()}",
@@ -104,8 +104,6 @@ def check_robots_on(client: Client, todo: Sequence[tuple[int, str, str]], task: 
         try:
             result = fut.result()
         except Exception as e:  # KilledWorker, a lost scheduler connection: the robot's error row
-            from reports.run import error_part
-
-            result = error_part(label, settings, f"the Dask task failed: {type(e).__name__}: {e}")
+            result = failed(label, f"the Dask task failed: {type(e).__name__}: {e}")
         done(i, result)
         fut.release()

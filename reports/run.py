@@ -344,7 +344,8 @@ def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float, clien
     if client is not None:
         from reports.distributed import check_robots_on
 
-        check_robots_on(client, todo, check_robot_part, settings, done)
+        check_robots_on(client, todo, check_robot_part, settings, done,
+                        lambda label, why: error_part(label, settings, why))
     else:
         for i, spec, label in todo:
             _progress(len(parts), total, label, t0)

@@ -16,6 +16,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+from reports.bench.text_table import table
+
 HELP = "time refmodel, Pinocchio and MuJoCo side by side (per configuration, scaling in n, run throughput, memory)"
 
 
@@ -40,17 +42,6 @@ def fmt(x: float | None) -> str:
     if x is None:
         return "-"
     return f"{x:.2f}" if x < 10 else f"{x:.1f}" if x < 100 else f"{x:.0f}"
-
-
-def table(title: str, header: list[str], rows: list[list[str]]) -> str:
-    """A plain-text table: the first column left-aligned, the others right-aligned."""
-    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
-
-    def line(cells: list[str]) -> str:
-        return "  ".join(c.ljust(w) if i == 0 else c.rjust(w) for i, (c, w) in enumerate(zip(cells, widths)))
-
-    rule = "-" * len(line(header))
-    return "\n".join([title, rule, line(header), rule, *map(line, rows), rule])
 
 
 def print_panda(res: dict[str, dict[str, float]], cfg: dict[str, Any]) -> None:

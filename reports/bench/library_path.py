@@ -98,7 +98,7 @@ def verdicts(res: dict[str, Any]) -> list[tuple[str, str, bool | None]]:
 
 def side_by_side(res: dict[str, Any]) -> str:
     """The table of both settings: fast, Pinocchio and their ratio, for B and C at every size."""
-    from reports.bench.command import table
+    from reports.bench.text_table import table
 
     rows = []
     for q in QUANTITIES:
@@ -120,7 +120,7 @@ def side_by_side(res: dict[str, Any]) -> str:
 
 def report(res: dict[str, Any]) -> str:
     """The side-by-side table and the targets, as text."""
-    from reports.bench.command import table
+    from reports.bench.text_table import table
 
     return "\n".join([side_by_side(res), "", table("Targets (issue 17)", ["target", "measured", ""],
                                                    [[t, m, "met" if ok else "NOT met"] for t, m, ok in verdicts(res)])])
