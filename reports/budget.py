@@ -1,8 +1,11 @@
 """The memory budget of a run or an eval, and the bytes they would take, estimated before allocating.
 
-``robocheck run`` keeps, per robot, every engine's values of every quantity on all N states,
-the reference's, and one result row per (engine model, row quantity, state); ``robocheck eval``
-evaluates one state. What cannot be computed within the budget is refused before anything
+``robocheck run`` checks a robot one chunk of its states at a time (:mod:`reports.chunks`, at
+most :data:`reports.chunks.STATE_CHUNK` states) and keeps, while a chunk is checked, every
+engine's values of every quantity on the chunk's states, the reference's, and one result row
+per (engine model, row quantity, state); of a finished chunk it keeps the rows the report shows
+and the digest of all its rows (:class:`reports.run.Done`). ``robocheck eval`` evaluates one
+state. What cannot be computed within the budget is refused before anything
 is allocated or written (:class:`MemoryBudgetExceeded`, exit code 2), with both figures and
 the largest ``--n`` that would fit in the message.
 
@@ -20,15 +23,24 @@ and static_torque n, T and U 1):
 - values: (1 + E) x (the quantities asked, plus M, whose condition number scales the qdd
   tolerance) for the reference and the E engine models (engines x build modes), plus one
   transient copy of the largest quantity, a copy of M for cond(B) and the sampled state;
-- the reference's chunk workspace: 2 n^2 values per state of a chunk
-  (:data:`refmodel.fast.CHUNK` states at most);
-- :data:`ROW_BYTES` per result row while a robot is checked and written, and
-  :data:`KEPT_ROW_BYTES` per row of the robots already done (kept for the summary and report);
+- the reference's workspace (:class:`refmodel.recursive.Workspace`, reused from chunk to chunk)
+  and its temporaries: 270 n + 4 n^2 values per state of its chunk (:func:`refmodel.fast.chunk_size`
+  states at most, ~7168 / n): some thirty (3, 3, n, N) arrays and a few (n, n, N) ones
+  (measured: 15 MB for the Panda once every quantity ran; the formula gives 17 MB);
+- :data:`ROW_BYTES` per result row while a chunk is checked and written; of the chunks done,
+  :data:`KEPT_ROW_BYTES` per row kept for the report (every row of a robot's first chunk, at
+  most :data:`reports.chunks.SHOWN_PER_CHUNK` of a later one) and :data:`DIGEST_CELL_BYTES` per
+  cell (engine model x row quantity) of every chunk's digest;
 - eval: the values of one state, the reference's workspace, and :data:`JSON_VALUE_BYTES` per
   value printed (the JSON text dominates: M of 5,000 joints is 25 million numbers);
 - the engines' models: Pinocchio's ``Data`` holds n x n x n derivative tensors,
   :data:`PINOCCHIO_DATA_BYTES` n^3 bytes per copy, two copies per model and one more per
   thread of its parallel pool in a run (measured: 4.0 GiB for one model of n = 400).
+
+**Disk** (:func:`check_disk`): a run writes every row, so what it needs on disk grows with N
+while its memory does not: :data:`DISK_ROW_BYTES` per row (CSV parts and results.csv, ~90
+bytes each per row measured; Parquet ~6 bytes per row of agreeing samples, more for varied
+errors and messages), checked against the free space of the output folder's file system.
 
 Measured against the peak resident memory of runs (Panda with N = 20,000 and 1 or 4 engine
 models, 100-joint chains with N = 500 to 2,000) the estimate is 1.1x to 1.5x too high: a run
@@ -41,6 +53,7 @@ import os
 import re
 import resource
 from collections.abc import Callable, Iterable
+from pathlib import Path
 
 from refmodel.errors import RobocheckError
 
@@ -56,15 +69,23 @@ KEPT_ROW_BYTES = 200
 JSON_VALUE_BYTES = 160
 #: Bytes per n^3 of one Pinocchio ``Data`` (its second-order derivative tensors).
 PINOCCHIO_DATA_BYTES = 36
-#: States per chunk of the fast reference (refmodel.fast.CHUNK).
-CHUNK = 1024
+#: Bytes of one cell of a part's digest (a dict of ten entries; measured ~800 B).
+DIGEST_CELL_BYTES = 1000
 GiB = 1 << 30
 _UNITS = {"": 1, "b": 1, "k": 1e3, "kb": 1e3, "kib": 1 << 10, "m": 1e6, "mb": 1e6, "mib": 1 << 20,
           "g": 1e9, "gb": 1e9, "gib": 1 << 30, "t": 1e12, "tb": 1e12, "tib": 1 << 40}
 
 
+#: Bytes on disk per result row by format: CSV parts plus results.csv, Parquet parts (upper bounds).
+DISK_ROW_BYTES = {"csv": 220, "parquet": 30}
+
+
 class MemoryBudgetExceeded(RobocheckError, ValueError):
     """What was asked would need more memory than the budget (exit code 2)."""
+
+
+class DiskSpaceExceeded(RobocheckError, ValueError):
+    """A run whose results would not fit on the output folder's disk (exit code 2)."""
 
 
 def floats_per_state(n: int, quantity: str) -> int:
@@ -92,21 +113,32 @@ def model_bytes(engine: str, n: int, *, batched: bool) -> int:
 
 def robot_run_bytes(n: int, n_states: int, quantities: Iterable[str], engines: Iterable[str],
                     builds: int) -> int:
-    """Peak bytes of checking one robot with ``n`` joints on ``n_states`` states against every
-    engine of ``engines`` in ``builds`` build modes (see the module docstring)."""
+    """Peak bytes of checking one chunk of a robot with ``n`` joints (the chunk of ``n_states``
+    states at most :data:`reports.chunks.STATE_CHUNK`) against every engine of ``engines`` in
+    ``builds`` build modes (see the module docstring)."""
+    from reports.chunks import STATE_CHUNK
+
     quantities, engines = tuple(quantities), tuple(engines)
+    n_states = min(n_states, STATE_CHUNK)
     models = len(engines) * builds
     asked = set(quantities) | {"M"}
     values = (1 + models) * sum(floats_per_state(n, q) for q in asked)
     transient = max(floats_per_state(n, q) for q in asked) + n * n + 4 * n + 6
     per_state = 8 * (values + transient) + ROW_BYTES * models * row_quantities(quantities)
-    workspace = 8 * 2 * n * n * min(n_states, CHUNK)
+    from refmodel.fast import chunk_size
+
+    workspace = 8 * (270 * n + 4 * n * n) * min(n_states, chunk_size(n))
     return n_states * per_state + workspace + sum(model_bytes(e, n, batched=True) for e in engines) * builds
 
 
 def kept_bytes(n_states: int, quantities: Iterable[str], models: int) -> int:
-    """Bytes kept per robot already done: its rows, for the summary and the report."""
-    return KEPT_ROW_BYTES * n_states * models * row_quantities(quantities)
+    """Bytes kept per robot: the rows the report shows and the digests of its chunks."""
+    from reports.chunks import SHOWN_PER_CHUNK, STATE_CHUNK, n_chunks
+
+    cells = models * row_quantities(quantities)
+    chunks = n_chunks(n_states)
+    shown = min(n_states, STATE_CHUNK) * cells + (chunks - 1) * SHOWN_PER_CHUNK
+    return KEPT_ROW_BYTES * shown + DIGEST_CELL_BYTES * cells * chunks
 
 
 def eval_bytes(n: int, quantities: Iterable[str], engine: str) -> int:
@@ -240,3 +272,30 @@ def _largest_n(need: Callable[[int], int], budget: int, upper: int) -> int:
         else:
             hi = mid
     return lo
+
+
+def run_rows(n_robots: int, n_states: int, quantities: Iterable[str], models: int) -> int:
+    """The rows a run writes (one per robot, engine model, row quantity and state)."""
+    return n_robots * n_states * models * row_quantities(quantities)
+
+
+def check_disk(out: Path, n_robots: int, n_states: int, quantities: Iterable[str], models: int,
+               fmt: str = "csv") -> None:
+    """Refuse a run whose rows would need more than the free space of ``out``'s file system."""
+    import shutil
+
+    quantities = tuple(quantities)
+    at = next((p for p in (out, *out.parents) if p.exists()), Path("."))
+    try:
+        free = shutil.disk_usage(at).free
+    except OSError:  # unknown: the run finds out
+        return
+    per_row = DISK_ROW_BYTES[fmt]
+    need = per_row * run_rows(n_robots, n_states, quantities, models)
+    if need <= free:
+        return
+    fit = free // max(1, per_row * run_rows(n_robots, 1, quantities, models))
+    hint = " (--format parquet takes about a seventh of the space)" if fmt == "csv" else ""
+    raise DiskSpaceExceeded(f"--n: {n_states} states x {n_robots} robot{'s' if n_robots != 1 else ''} x {models} "
+                            f"engine model{'s' if models != 1 else ''} would write about {gib(need)} of results "
+                            f"({fmt}), more than the {gib(free)} free on {at}; at most --n {fit} fits{hint}")

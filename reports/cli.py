@@ -1,4 +1,4 @@
-"""The ``robocheck`` command line: run, eval, cases, and the commands of PLUGIN_COMMANDS (exercise, bench, export).
+"""The ``robocheck`` command line: run, eval, cases, and PLUGIN_COMMANDS (exercise, bench, export, sweep).
 
 Exit codes: 0 all within tolerance, 1 discrepancies found (``run``) or the engine failed
 (``eval``: one line naming the engine, the step and the exception, as ``run``'s error row),
@@ -24,7 +24,7 @@ NUMBER_OPTIONS = {"--n", "--seed", "--tol", "--n-batch", "--repeat", "--n-single
 #: Further sub-commands, each a module with ``HELP``, ``add_arguments(parser)`` and
 #: ``main(args) -> int`` (exit code); such a module keeps its heavy imports inside ``main``.
 PLUGIN_COMMANDS = {"exercise": "reports.exercise_cli", "bench": "reports.bench.command",
-                   "export": "reports.export_command"}
+                   "export": "reports.export_command", "sweep": "reports.sweep"}
 
 
 def one_line(text: str) -> str:
@@ -62,6 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default="robocheck-report",
                      help="output folder: new, empty, or a report folder (default ./robocheck-report)")
     run.add_argument("--resume", action="store_true", help="complete an interrupted run in --out")
+    run.add_argument("--format", default="csv", choices=("csv", "parquet"),
+                     help="the rows as CSV (parts and results.csv, the default) or as a Parquet dataset "
+                          "(results.parquet/, one part per task; for large runs)")
     run.add_argument("--workers", type=int, metavar="N",
                      help="check the robots on a local Dask cluster of N worker processes (same results)")
     run.add_argument("--scheduler", metavar="ADDRESS",
@@ -181,7 +184,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     settings = settings_from(run_robots(args), _names("--engines", args.engines), args.n, args.seed,
                              _names("--quantities", args.quantities), args.tol, args.rotor_model, args.build,
-                             ee_link=args.ee_link)
+                             ee_link=args.ee_link, fmt=args.format)
     if args.properties:
         from reports.property_suite import check_available
 

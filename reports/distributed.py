@@ -1,18 +1,21 @@
 """``robocheck run --workers N`` / ``--scheduler ADDRESS``: the robots of a run checked on a
 Dask cluster (Dask distributed, not a home-made scheduler).
 
-A task is one robot of the run: its settings and its robot spec are sent (never states: the
-worker draws them from the run's seed, as a single process does), and it returns the robot's
-rows and notes (``reports.run.check_robot_part``). The client writes each robot's part
+A task is one part of the run: a robot and a chunk of its states (:mod:`reports.chunks`). Its
+settings, the robot spec and the chunk number are sent (never states: the worker draws them
+from the run's seed, as a single process does), and it returns the chunk's rows and notes
+(``reports.run.check_robot_part``); the client keeps the rows' digest (the worst errors and
+counts per cell, :func:`reports.summary.digest`). The client writes each part
 (:mod:`reports.parts`) as soon as its task finishes, so parts stay the unit of
 ``--resume``: a client killed mid-run keeps every part it wrote, and a resumed run (on a
-cluster or not) submits only the missing robots. A worker killed mid-task loses nothing: the
+cluster or not) submits only the missing parts. A run of one robot and many states is thus
+spread over the cluster as well as a run of many robots. A worker killed mid-task loses nothing: the
 scheduler reschedules its tasks on the other workers (a task that kills
-:data:`ALLOWED_FAILURES` workers is reported as an error row of its robot).
+:data:`ALLOWED_FAILURES` workers is reported as an error row of its part).
 
-The results are byte-identical to a single-process run of the same settings: every robot's
-rows depend only on the settings and the robot, the parts are written by the same code, and
-the result files are assembled from them in the run's order.
+The results are byte-identical to a single-process run of the same settings: every part's
+rows depend only on the settings, the robot and the chunk, the parts are written by the same
+code, and the result files are assembled from them in the run's order.
 
 ``--workers N`` starts a local cluster of N worker processes with one thread each (the
 numerics are vectorised; a second thread would only compete for the core); each worker sets
@@ -89,21 +92,20 @@ def cluster_client(workers: int | None, scheduler: str | None) -> Iterator[Clien
                 cluster.close()
 
 
-def check_robots_on(client: Client, todo: Sequence[tuple[int, str, str]], task: Callable[..., Any],
-                    settings: Any, done: Callable[[int, Any], None], failed: Callable[[str, str], Any]) -> None:
-    """Submit ``task(spec, settings, label)`` for every (index, spec, label) of ``todo`` and call
-    ``done(index, result)`` in the client as each finishes (in completion order). A task whose
-    workers kept dying (Dask's KilledWorker) gives ``failed(label, why)`` for that robot."""
+def check_parts_on(client: Client, todo: Sequence[tuple[str, tuple[Any, ...]]], task: Callable[..., Any],
+                   done: Callable[[str, Any], None], failed: Callable[[str, str], Any]) -> None:
+    """Submit ``task(*args)`` for every (name, args) of ``todo`` and call ``done(name, result)``
+    in the client as each finishes (in completion order). A task whose workers kept dying
+    (Dask's KilledWorker) gives ``failed(name, why)`` for that part instead."""
     from distributed import as_completed
 
-    futures = {client.submit(task, spec, settings, label, key=f"robot-{i}-{label}-{time.time_ns()}",
-                             pure=False): (i, spec, label)
-               for i, spec, label in todo}
+    stamp = time.time_ns()
+    futures = {client.submit(task, *args, key=f"part-{name}-{stamp}", pure=False): name for name, args in todo}
     for fut in as_completed(list(futures)):
-        i, _spec, label = futures[fut]
+        name = futures[fut]
         try:
             result = fut.result()
-        except Exception as e:  # KilledWorker, a lost scheduler connection: the robot's error row
-            result = failed(label, f"the Dask task failed: {type(e).__name__}: {e}")
-        done(i, result)
+        except Exception as e:  # KilledWorker, a lost scheduler connection: the part's error row
+            result = failed(name, f"the Dask task failed: {type(e).__name__}: {e}")
+        done(name, result)
         fut.release()

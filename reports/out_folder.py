@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from refmodel.errors import RobocheckError
-from reports.parts import PART_NAME, atomic_write, clear_parts
+from reports.parts import PARQUET_DIR, PART_NAME, atomic_write, clear_parts
 
 
 class RunSettingsMismatch(RobocheckError, ValueError):
@@ -57,9 +57,10 @@ def prepare_out(out: Path, settings: Settings, resume: bool) -> bool:
     for name in OUTPUT_FILES:
         if (out / name).exists() and not (out / name).is_file():
             raise OutputFolderError(f"{out / name}: exists and is not a file: a run cannot write it (move it away)")
-    if (out / "parts").exists() and not (out / "parts").is_dir():
-        raise OutputFolderError(f"{out / 'parts'}: exists and is not a folder: a run keeps its parts there "
-                                "(move it away)")
+    for folder in ("parts", PARQUET_DIR):
+        if (out / folder).exists() and not (out / folder).is_dir():
+            raise OutputFolderError(f"{out / folder}: exists and is not a folder: a run keeps its parts there "
+                                    "(move it away)")
     if (out / "parts").is_dir():
         for f in sorted((out / "parts").iterdir()):
             if PART_NAME.fullmatch(f.name) and not f.is_file():
@@ -87,7 +88,7 @@ def _read_manifest(out: Path) -> dict[str, Any] | None:
     if not (manifest.exists() or manifest.is_symlink()):
         others = [p.name for p in out.iterdir() if not (p.name == "parts" and p.is_dir() and not any(p.iterdir()))]
         parts = out / "parts"
-        if any((out / name).exists() for name in OUTPUT_FILES) or (
+        if any((out / name).exists() for name in (*OUTPUT_FILES, PARQUET_DIR)) or (
                 parts.is_dir() and any(PART_NAME.fullmatch(f.name) for f in parts.iterdir())):
             raise OutputFolderError(f"{manifest}: missing: the folder looks like a report, but the settings of its "
                                     "run are unknown, so its parts can be neither kept nor replaced safely: delete "

@@ -1,7 +1,8 @@
 """Reproducing a row of ``results.csv``: its state and the ``robocheck eval`` command.
 
-The states of a run are :func:`refmodel.sampling.sample_states` ``(robot, N, seed)``, which
-is deterministic, so the state of row (robot, sample k) is recomputed from the run's
+The states of a run are drawn chunk by chunk (:mod:`reports.chunks`: a run of at most
+1000 states is :func:`refmodel.sampling.sample_states` ``(robot, N, seed)``),
+deterministically, so the state of row (robot, sample k) is recomputed from the run's
 settings: q, qd always; qdd for tau, tau for qdd, the wrench for static_torque. The command
 evaluates the row's quantity on the row's engine at that state, in the run's rotor model::
 
@@ -23,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from refmodel.state import State
+from reports.chunks import RunStates
 from reports.rows import split_label
 
 #: Extra state a (sub)quantity needs besides q and qd, as ``robocheck eval`` options.
@@ -39,12 +41,13 @@ def vector(x: np.ndarray) -> str:
     return ",".join(repr(float(v)) for v in np.asarray(x, dtype=float).ravel())
 
 
-def state_of(states: State, k: int, quantity: str) -> dict[str, np.ndarray]:
+def state_of(states: State | RunStates, k: int, quantity: str) -> dict[str, np.ndarray]:
     """The parts of sample ``k`` that ``quantity`` needs (q, qd, and at most one extra)."""
-    out = {"q": states.q[k], "qd": states.qd[k]}
+    state = states[k]
+    out = {"q": state.q, "qd": state.qd}
     extra = EXTRA.get(eval_quantity(quantity))
     if extra:
-        out[extra] = getattr(states, extra)[k]
+        out[extra] = getattr(state, extra)
     return out
 
 

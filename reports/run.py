@@ -1,16 +1,19 @@
 """``robocheck run``: robots x engines x quantities cross-checked, written incrementally.
 
 The settings of a run (:class:`RunSettings`), the check of one robot against every engine
-(:func:`check_one_robot`), and the runner: robots one at a time, each written as a part
+on one chunk of its states (:func:`check_one_robot`; :mod:`reports.chunks`), and the runner:
+the parts (robot x chunk) one at a time or as Dask tasks, each written as a part
 (:mod:`reports.parts`) when it is done, then the result files assembled (:func:`assemble`;
-the matrix and summary.json: :mod:`reports.summary`).
+the matrix and summary.json, merged from the parts' digests: :mod:`reports.summary`).
 
 Layout of the output folder::
 
     run.json          the settings (robots, engines, N, seed, quantities, tol, rotor model, build modes)
-    parts/NNN.csv     the rows of one robot, written atomically when it is done
-    parts/NNN.json    that robot's localisation findings and engine notes
+    parts/NNN.csv     the rows of one robot (parts/NNN-CCCC.csv: its chunk CCCC when N > 1000), written
+                      atomically when done
+    parts/NNN.json    that part's localisation findings and engine notes
     results.csv       all rows (robot, engine, build, quantity, sample, abs_err, rel_err, tol, verdict, seed, message)
+    results.parquet/  with --format parquet, instead of the CSV parts and results.csv: one Parquet file per part
     summary.json      the matrix robot x engine x build mode x quantity: worst relative error and verdict
     junit.xml         one test case per robot x engine x build mode x quantity
     index.html        the report (reports/html/)
@@ -51,13 +54,24 @@ from adapters.registry import REFERENCE, engine_factory, make_engine
 from cases.catalog import bundled_cases, resolve_robot
 from refmodel.errors import RobocheckError
 from refmodel.robot import Robot
-from refmodel.sampling import sample_states
 from reports import tolerances as tp
+from reports.chunks import SHOWN_PER_CHUNK, chunk_range, chunk_states, n_chunks
 from reports.crosscheck import ALL_QUANTITIES, COLUMNS, crosscheck_robot, row_quantities
 from reports.out_folder import prepare_out
-from reports.parts import Part, atomic_write, concatenate_parts, finite_json_text, kept_part, load_parts, write_part
-from reports.rows import engine_label
-from reports.summary import build_summary
+from reports.parts import (
+    FORMATS,
+    Part,
+    atomic_write,
+    concatenate_parts,
+    finite_json_text,
+    kept_part,
+    part_name,
+    read_back,
+    write_part,
+)
+from reports.robot_notes import merge_chunk_notes
+from reports.rows import concat_rows, engine_label
+from reports.summary import build_summary, digest, merge_digests
 
 #: The seeds a run takes: those of numpy's generators that every tool can repeat (32 bits).
 SEED_MAX = 2**32 - 1
@@ -80,11 +94,15 @@ class RunSettings:
     builds: tuple[str, ...] = BUILD_MODES
     #: --ee-link: the end-effector link of every URDF/MJCF robot given as a path (None: the file's default)
     ee_link: str | None = None
+    #: --format: the rows as CSV parts and results.csv, or as a Parquet dataset (reports.parts)
+    format: str = "csv"
 
     def to_json(self) -> dict[str, Any]:
         out = {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
         if out["ee_link"] is None:  # run.json of runs without --ee-link as before
             del out["ee_link"]
+        if out["format"] == "csv":  # and of CSV runs
+            del out["format"]
         return out
 
     def stamp(self) -> str:
@@ -101,7 +119,7 @@ def default_engines() -> tuple[str, ...]:
 
 def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples: int, seed: int,
                   quantities: list[str] | None, tol: float, rotor_model: str, build: str = "both", *,
-                  ee_link: str | None = None) -> RunSettings:
+                  ee_link: str | None = None, fmt: str = "csv") -> RunSettings:
     """Validate the arguments of a run (bad ones raise before anything is written).
 
     ``robots``, ``engines``, ``quantities``: None for the defaults (every bundled robot, every
@@ -109,8 +127,8 @@ def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples
     ``build``: "built" (the adapters build each model from robocheck's description),
     "native" (each engine's importer reads the robot file; DH robots through their export)
     or "both" (the default: every robot is given as a file). ``ee_link``: the end-effector
-    link of every URDF/MJCF robot given as a path. A run that would not fit in memory is
-    refused (:func:`reports.budget.check_run`)."""
+    link of every URDF/MJCF robot given as a path. ``fmt``: "csv" or "parquet" (:mod:`reports.parts`).
+    A run that would not fit in memory is refused (:func:`reports.budget.check_run`)."""
     from reports.budget import check_run
 
     if n_samples < 1:
@@ -123,6 +141,8 @@ def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples
         raise RobocheckError(f"--build: expected 'built', 'native' or 'both', got {build!r}")
     if rotor_model not in ("armature", "full"):
         raise RobocheckError(f"--rotor-model: expected 'armature' or 'full', got {rotor_model!r}")
+    if fmt not in FORMATS:
+        raise RobocheckError(f"--format: expected {' or '.join(map(repr, FORMATS))}, got {fmt!r}")
     if robots is None:
         robots = [c.name for c in bundled_cases()]
     elif not robots:
@@ -157,7 +177,7 @@ def settings_from(robots: list[str] | None, engines: list[str] | None, n_samples
     check_run([(spec, r.n) for spec, r in zip(robots, loaded)], n_samples, quantities, engines,
               len(builds))
     return RunSettings(tuple(robots), tuple(engines), n_samples, seed, tuple(quantities), tol, rotor_model, builds,
-                       ee_link)
+                       ee_link, fmt)
 
 
 def takes_ee_link(spec: str) -> bool:
@@ -201,13 +221,13 @@ def _check_plugin(spec: str, robot: Robot, rotor_model: str) -> None:
         pass
 
 
-def _progress(i: int, total: int, label: str, t0: float) -> None:
+def _progress(i: int, total: int, label: str, t0: float, unit: str = "robots") -> None:
     width = 30
     done = int(width * i / total)
-    line = f"\r[{'#' * done}{'.' * (width - done)}] {i}/{total} robots  {time.perf_counter() - t0:6.1f} s  {label:<28}"
+    line = f"\r[{'#' * done}{'.' * (width - done)}] {i}/{total} {unit}  {time.perf_counter() - t0:6.1f} s  {label:<28}"
     if sys.stderr.isatty():
         print(line, end="" if i < total else "\n", file=sys.stderr, flush=True)
-    else:
+    elif total <= 50 or i in (0, total) or (10 * i) // total != (10 * (i - 1)) // total:  # a line per tenth
         print(line.strip(), file=sys.stderr, flush=True)
 
 
@@ -229,12 +249,18 @@ def robot_labels(specs: tuple[str, ...] | list[str]) -> list[str]:
     return labels
 
 
-def check_one_robot(spec: str, settings: RunSettings, label: str | None = None) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """Rows and notes (localisation, engine errors) of one robot; never raises for engine failures.
-    ``label``: the rows' robot label (default: :func:`robot_labels` of this robot alone)."""
-    label = label or _robot_label(spec)
-    robot = resolve_run_robot(spec, settings.ee_link)
-    states = sample_states(robot, settings.n_samples, settings.seed)
+def check_one_robot(spec: str, settings: RunSettings, label: str | None = None,
+                    chunk: int = 0) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """Rows and notes (localisation, engine errors) of one robot on chunk ``chunk`` of the run's
+    states (:mod:`reports.chunks`; the rows' samples are numbered in the whole run); never raises
+    for engine failures. ``label``: the rows' robot label (default: :func:`robot_labels` of this
+    robot alone)."""
+    return _check_chunk(resolve_run_robot(spec, settings.ee_link), settings, label or _robot_label(spec), chunk)
+
+
+def _check_chunk(robot: Robot, settings: RunSettings, label: str, chunk: int) -> tuple[pd.DataFrame, dict[str, Any]]:
+    start, _ = chunk_range(settings.n_samples, chunk)
+    states = chunk_states(robot, settings.n_samples, settings.seed, chunk)
     engines: dict[str, Any] = {}
     extra_rows: list[dict[str, Any]] = []
     notes: dict[str, Any] = {"robot": label, "notes": list(robot.notes), "engines": {}}
@@ -253,14 +279,19 @@ def check_one_robot(spec: str, settings: RunSettings, label: str | None = None) 
             notes["engines"][key] = msg
             unavailable = "rotor model" in msg or isinstance(e, NativeSourceUnavailable)
             verdict = tp.NOT_AVAILABLE if unavailable else tp.ERROR
-            extra_rows += [{"robot": label, "engine": name, "build": build, "quantity": q, "sample": -1,
-                            "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan, "verdict": verdict,
-                            "seed": settings.seed, "message": msg} for q in _subquantities(settings.quantities)]
+            if chunk == 0:  # once per run, not once per chunk
+                extra_rows += [{"robot": label, "engine": name, "build": build, "quantity": q, "sample": -1,
+                                "abs_err": np.nan, "rel_err": np.nan, "tol": np.nan, "verdict": verdict,
+                                "seed": settings.seed, "message": msg} for q in _subquantities(settings.quantities)]
     result = crosscheck_robot(robot, label, engines, states, seed=settings.seed,
                               rotor_model=settings.rotor_model,  # type: ignore[arg-type]
                               quantities=settings.quantities, tol=settings.tol)
-    rows = pd.concat([result.rows, pd.DataFrame(extra_rows, columns=COLUMNS)], ignore_index=True) \
-        if extra_rows else result.rows
+    rows = result.rows
+    if start:  # the samples of the whole run
+        sample = rows["sample"].to_numpy()
+        rows = rows.assign(sample=np.where(sample >= 0, sample + start, sample))
+    if extra_rows:
+        rows = pd.concat([rows, pd.DataFrame(extra_rows, columns=COLUMNS)], ignore_index=True)
     notes["localisation"] = result.localisation
     notes["cond_M_max"] = _cond_max(result)
     return rows, notes
@@ -274,6 +305,39 @@ def _cond_max(result: Any) -> float | None:
 
 def _subquantities(quantities: tuple[str, ...]) -> list[str]:
     return [s for q in quantities for s in row_quantities(q)]
+
+
+@dataclass
+class Done:
+    """What a run keeps in memory of a finished part: the digest of its rows
+    (:func:`reports.summary.digest`), its notes, and its rows (all of them for a robot of one
+    chunk; else those the report shows, :func:`shown_rows`)."""
+
+    digest: dict[str, Any]
+    notes: dict[str, Any]
+    rows: pd.DataFrame
+
+
+def shown_rows(rows: pd.DataFrame, chunk: int, chunks: int) -> pd.DataFrame:
+    """The rows of chunk ``chunk`` (of ``chunks``) that the report shows: every row of the first
+    chunk; of a later one the rows that do not agree (at most :data:`SHOWN_PER_CHUNK`)."""
+    if chunk == 0 or chunks == 1:
+        return rows
+    keep = ~rows.verdict.isin([tp.AGREES, tp.NOT_AVAILABLE]).to_numpy()
+    return rows.iloc[np.flatnonzero(keep)[:SHOWN_PER_CHUNK]].reset_index(drop=True)
+
+
+def done_part(part: Part, chunk: int, chunks: int) -> Done:
+    """The :class:`Done` of a written or kept part."""
+    return Done(digest(part[0]), part[1], shown_rows(part[0], chunk, chunks))
+
+
+def part_tasks(settings: RunSettings) -> list[tuple[str, int, int, str, str]]:
+    """The parts of a run in order: (name, robot index, chunk, robot spec, robot label)."""
+    chunks = n_chunks(settings.n_samples)
+    return [(part_name(i, c, chunks), i, c, spec, label)
+            for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots)))
+            for c in range(chunks)]
 
 
 def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = True,
@@ -290,6 +354,10 @@ def run(settings: RunSettings, out: Path, *, resume: bool = False, html: bool = 
     from reports.distributed import check_cluster_options
 
     check_cluster_options(workers, scheduler)
+    from reports.budget import check_disk
+
+    check_disk(out, len(settings.robots), settings.n_samples, settings.quantities,
+               len(settings.engines) * len(settings.builds), settings.format)
     keep_freed_memory()  # the batched reference's temporaries are reused, not page-faulted (docs/performance.md)
     with _cluster(workers, scheduler) as client:  # connected (or refused) before anything is written
         keep = prepare_out(out, settings, resume)
@@ -315,50 +383,65 @@ def _cluster(workers: int | None, scheduler: str | None) -> Iterator[Any]:
         yield client
 
 
-def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float, client: Any = None) -> dict[int, Part]:
-    """Check the robots, each written as its part when it is done; with ``keep`` (a resumed
-    run), a robot whose part is there and intact (:func:`reports.parts.kept_part`) is kept, a
-    damaged one recomputed. With a Dask ``client`` the robots to compute are checked on its
-    cluster (:mod:`reports.distributed`), else here one at a time. Returns every part in memory (computed or kept), so
-    that none is read twice."""
-    total = len(settings.robots)
-    parts: dict[int, Part] = {}
+def _check_robots(out: Path, settings: RunSettings, keep: bool, t0: float, client: Any = None) -> dict[str, Done]:
+    """Check the robots, each chunk of each written as its part when it is done; with ``keep`` (a
+    resumed run), a part that is there and intact (:func:`reports.parts.kept_part`) is kept, a
+    damaged one recomputed. With a Dask ``client`` the parts to compute are tasks on its cluster
+    (:mod:`reports.distributed`), else they are computed here one at a time. Returns what is kept
+    in memory of every part (:class:`Done`), so that none is read twice."""
+    tasks = part_tasks(settings)
+    chunks = n_chunks(settings.n_samples)
+    total = len(tasks)
+    unit = "robots" if chunks == 1 else "parts"
+    parts: dict[str, Done] = {}
     stamp = settings.stamp()
     todo = []
-    for i, (spec, label) in enumerate(zip(settings.robots, robot_labels(settings.robots))):
+    for name, _i, c, spec, label in tasks:
         if keep:
-            part, problem = kept_part(out, i, stamp, label)
+            part, problem = kept_part(out, name, stamp, label, settings.format)
             if part is not None:
-                parts[i] = part
+                parts[name] = done_part(part, c, chunks)
                 continue
             if problem:
                 print(f"robocheck: note: {problem}: recomputed", file=sys.stderr)
-        todo.append((i, spec, label))
+        todo.append((name, (spec, settings, label, c)))
     if len(parts):
-        _progress(len(parts), total, "kept", t0)
+        _progress(len(parts), total, "kept", t0, unit)
+    chunk_of = {name: c for name, _i, c, _s, _l in tasks}
 
-    def done(i: int, result: tuple[pd.DataFrame, dict[str, Any]]) -> None:
-        parts[i] = write_part(out, i, result[0], result[1], stamp)
-        _progress(len(parts), total, str(result[1].get("robot", "")), t0)
+    def done(name: str, result: tuple[pd.DataFrame, dict[str, Any]]) -> None:
+        part = write_part(out, name, result[0], result[1], stamp, settings.format)
+        parts[name] = done_part(part, chunk_of[name], chunks)
+        _progress(len(parts), total, str(result[1].get("robot", "")), t0, unit)
 
     if client is not None:
-        from reports.distributed import check_robots_on
+        from reports.distributed import check_parts_on
 
-        check_robots_on(client, todo, check_robot_part, settings, done,
-                        lambda label, why: error_part(label, settings, why))
+        labels = {name: args[2] for name, args in todo}
+        check_parts_on(client, todo, check_robot_part, done,
+                       lambda name, why: error_part(labels[name], settings, why))
     else:
-        for i, spec, label in todo:
-            _progress(len(parts), total, label, t0)
-            done(i, check_robot_part(spec, settings, label))
-    _progress(total, total, "done", t0)
+        for name, args in todo:
+            _progress(len(parts), total, args[2], t0, unit)
+            done(name, check_robot_part(*args))
+    _progress(total, total, "done", t0, unit)
     return parts
 
 
-def check_robot_part(spec: str, settings: RunSettings, label: str) -> tuple[pd.DataFrame, dict[str, Any]]:
-    """:func:`check_one_robot`; a robot failing to load or crashing gives one error row instead
-    (the task of a run, in this process or on a Dask worker)."""
+def check_robot_part(spec: str, settings: RunSettings, label: str,
+                     chunk: int = 0) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """:func:`check_one_robot` on chunk ``chunk``; a robot failing to load gives one error row
+    instead (in the first chunk's part only: the other chunks' parts hold the error in their
+    notes), a chunk crashing gives one error row in its part (the task of a run, in this process
+    or on a Dask worker)."""
     try:
-        return check_one_robot(spec, settings, label)
+        robot = resolve_run_robot(spec, settings.ee_link)
+    except Exception as e:  # the run goes on
+        msg = f"{type(e).__name__}: {e}".splitlines()[0]
+        rows, notes = error_part(label, settings, msg)
+        return (rows if chunk == 0 else rows.iloc[:0]), notes
+    try:
+        return _check_chunk(robot, settings, label, chunk)
     except Exception as e:  # the run goes on
         return error_part(label, settings, f"{type(e).__name__}: {e}".splitlines()[0])
 
@@ -373,17 +456,35 @@ def error_part(label: str, settings: RunSettings, msg: str) -> tuple[pd.DataFram
 
 def assemble(out: Path, settings: RunSettings, *, duration: float, html: bool = True,
              properties: dict[str, Any] | None = None,
-             parts: dict[int, Part] | None = None) -> dict[str, Any]:
-    """Write results.csv, summary.json, junit.xml (and index.html) from the finished parts.
+             parts: dict[str, Done] | None = None) -> dict[str, Any]:
+    """Write results.csv (with ``--format csv``), summary.json, junit.xml (and index.html) from
+    the finished parts.
 
     ``properties``: the property suite's results (:func:`reports.property_suite.run_suite`), kept
-    in the summary under ``properties`` and shown in the report. ``parts``: the parts this
-    process computed, in memory (:func:`reports.parts.load_parts`), so they are not parsed back.
+    in the summary under ``properties`` and shown in the report. ``parts``: what this process
+    kept of the parts (:class:`Done`), so they are not parsed back; a part not in it is read from
+    its files. The summary is merged from the parts' digests (:func:`reports.summary.merge_digests`),
+    so the rows of a run of many chunks are never all in memory.
     """
-    n_robots = len(settings.robots)
-    df, notes = load_parts(out, n_robots, parts)
-    summary = build_summary(settings.to_json(), df, notes, duration=duration, properties=properties)
-    atomic_write(out / "results.csv", lambda p: concatenate_parts(out, n_robots, p))
+    tasks = part_tasks(settings)
+    chunks = n_chunks(settings.n_samples)
+    parts = dict(parts or {})
+    for name, _i, c, _spec, _label in tasks:
+        if name not in parts:
+            parts[name] = done_part(read_back(out, name, settings.format), c, chunks)
+    names = [t[0] for t in tasks]
+    notes = [merge_chunk_notes([parts[n].notes for n in names[i * chunks:(i + 1) * chunks]])
+             for i in range(len(settings.robots))]
+    df = concat_rows([parts[n].rows for n in names])
+    summary = build_summary(settings.to_json(), merge_digests([parts[n].digest for n in names]), notes,
+                            duration=duration, properties=properties)
+    if chunks > 1:
+        summary["shown_rows"] = {"first_chunk": chunk_range(settings.n_samples, 0)[1],
+                                 "per_later_chunk": SHOWN_PER_CHUNK, "rows": len(df)}
+    if settings.format == "csv":
+        atomic_write(out / "results.csv", lambda p: concatenate_parts(out, names, p))
+    elif (out / "results.csv").is_file():  # an earlier CSV run's, not this run's rows
+        (out / "results.csv").unlink()
     atomic_write(out / "summary.json", lambda p: p.write_text(finite_json_text(summary)))
     from reports.junit import junit_xml
 

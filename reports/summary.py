@@ -90,21 +90,60 @@ def matrix(df: pd.DataFrame) -> list[dict[str, Any]]:
     return cells
 
 
-def build_summary(settings: dict[str, Any], df: pd.DataFrame, notes: list[dict[str, Any]], *, duration: float,
-                  properties: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The content of summary.json for the rows ``df`` and robot ``notes`` of a run with these
-    ``settings`` (``RunSettings.to_json()``), which took ``duration`` s; ``properties``: the
-    property suite's results, kept under ``properties`` when given."""
+def digest(df: pd.DataFrame) -> dict[str, Any]:
+    """What the summary needs of some rows: their cells (:func:`matrix`) and row counts. The
+    digest of a part is all a run keeps of it in memory when its rows are too many to hold
+    (:func:`merge_digests` gives the digest of all the parts' rows together)."""
+    return {"cells": matrix(df), "rows": len(df), "discrepancies": int((df.verdict == tp.DISCREPANCY).sum()),
+            "errors": int((df.verdict == tp.ERROR).sum())}
+
+
+def merge_digests(digests: list[dict[str, Any]]) -> dict[str, Any]:
+    """The digest of the concatenated rows of ``digests`` (in order), exactly what :func:`digest`
+    of those rows gives: cells of the same (robot, engine, build, quantity) merged (the most
+    severe verdict; the worst relative error and its sample, the earlier on a tie; the counts
+    summed; the first message), cells in order of first appearance."""
+    if len(digests) == 1:
+        return digests[0]
+    cells: dict[tuple[str, str, str, str], dict[str, Any]] = {}
+    rank = {v: i for i, v in enumerate(tp.VERDICT_ORDER)}
+    for d in digests:
+        for c in d["cells"]:
+            key = (c["robot"], c["engine"], c["build"], c["quantity"])
+            m = cells.get(key)
+            if m is None:
+                cells[key] = dict(c)
+                continue
+            if rank.get(c["verdict"], len(rank)) < rank.get(m["verdict"], len(rank)):
+                m["verdict"] = c["verdict"]
+            worse = c["worst_rel_err"] is not None and (m["worst_rel_err"] is None
+                                                         or c["worst_rel_err"] > m["worst_rel_err"])
+            if worse:
+                m["worst_rel_err"], m["worst_sample"] = c["worst_rel_err"], c["worst_sample"]
+            for k in ("samples", "discrepancies", "errors"):
+                m[k] += c[k]
+            if not m["message"]:
+                m["message"] = c["message"]
+    totals = {k: sum(d[k] for d in digests) for k in ("rows", "discrepancies", "errors")}
+    return {"cells": list(cells.values()), **totals}
+
+
+def build_summary(settings: dict[str, Any], rows: pd.DataFrame | dict[str, Any], notes: list[dict[str, Any]], *,
+                  duration: float, properties: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The content of summary.json for the rows (or their :func:`digest`) and robot ``notes`` of a
+    run with these ``settings`` (``RunSettings.to_json()``), which took ``duration`` s;
+    ``properties``: the property suite's results, kept under ``properties`` when given."""
+    d = digest(rows) if isinstance(rows, pd.DataFrame) else rows
     summary = {
         "settings": settings,
         "versions": dict(engine_versions()),
         "engines": {spec: engine_traits(spec) for spec in settings["engines"]},
         "duration_s": round(duration, 3),
         "robots": len(settings["robots"]),
-        "rows": len(df),
-        "discrepancies": int((df.verdict == tp.DISCREPANCY).sum()),
-        "errors": int((df.verdict == tp.ERROR).sum()),
-        "cells": matrix(df),
+        "rows": d["rows"],
+        "discrepancies": d["discrepancies"],
+        "errors": d["errors"],
+        "cells": d["cells"],
         "robot_notes": notes,
         "policy": {"tol": settings["tol"], "floor": tp.FLOOR,
                    "qdd": "tol x cond(B) (solved quantity)", "scale": "max |X_ref| over the sweep, floored"},

@@ -86,8 +86,10 @@ def _run_tables(tmp_path, robots, engines, rotor_model):
     original = run_mod.assemble
 
     def spy(out, s, **kw):
-        seen["memory"] = load_parts(out, len(s.robots), kw.get("parts"))
-        seen["disk"] = load_parts(out, len(s.robots))
+        names = [t[0] for t in run_mod.part_tasks(s)]
+        kept = kw["parts"]
+        seen["memory"] = concat_rows([kept[n].rows for n in names]), [kept[n].notes for n in names]
+        seen["disk"] = load_parts(out, names)
         return original(out, s, **kw)
 
     run_mod.assemble = spy

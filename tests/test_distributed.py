@@ -131,3 +131,20 @@ def test_bad_cluster_options_write_nothing(tmp_path: Path, argv: list[str], need
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and needle in r.stderr, r.stderr
     assert not out.exists()
+
+
+def test_one_robot_of_many_chunks_is_spread_over_the_workers(tmp_path: Path) -> None:
+    """A run of one robot and 3 chunks of states: one task per chunk, each on some worker, and the
+    same bytes (parts, results.csv, the summary's cells) as in one process."""
+    import json
+
+    settings = settings_from(["panda"], ENGINES, 2300, 3, None, 1e-8, "armature", "built")
+    run(settings, tmp_path / "one", html=False)
+    run(settings, tmp_path / "two", html=False, workers=2)
+    names = sorted(p.name for p in (tmp_path / "one" / "parts").glob("*.csv"))
+    assert names == ["000-0000.csv", "000-0001.csv", "000-0002.csv"]
+    for name in names:
+        assert (tmp_path / "one" / "parts" / name).read_bytes() == (tmp_path / "two" / "parts" / name).read_bytes()
+    assert (tmp_path / "one" / "results.csv").read_bytes() == (tmp_path / "two" / "results.csv").read_bytes()
+    a, b = (json.loads((tmp_path / k / "summary.json").read_text()) for k in ("one", "two"))
+    assert a["cells"] == b["cells"] and a["robot_notes"] == b["robot_notes"]

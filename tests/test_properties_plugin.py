@@ -77,3 +77,25 @@ def test_bad_engine_spec_is_a_usage_error_naming_it(tmp_path):
     assert res.returncode == 4
     assert "--robocheck-engine nosuchpkg.adapter:Engine" in res.stderr
     assert "Traceback" not in res.stderr
+
+
+def test_a_counterexample_with_non_finite_values_is_strict_json(tmp_path, monkeypatch):
+    """An engine that returns NaN gives infinite errors: the counterexample's JSON must still be
+    JSON (no NaN/Infinity tokens, which json.loads of other languages refuse), the values kept
+    as the strings "nan"/"inf"."""
+    import json
+
+    import numpy as np
+
+    from cases.catalog import resolve_robot
+    from cases.properties import counterexamples
+
+    monkeypatch.setattr(counterexamples, "directory_option", str(tmp_path))
+    robot = resolve_robot("planar_2r")
+    counterexamples.write_counterexample("B_symmetric_positive_definite", "pinocchio", robot,
+                                         {"q": np.array([0.1, 0.2])}, ("M",),
+                                         record={"comparisons": [{"error": np.inf, "value": [np.nan, 1.0]}]})
+    text = next(tmp_path.glob("*.json")).read_text()
+    data = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-JSON constant {c} in {text}"))
+    assert data["comparisons"] == [{"error": "inf", "value": ["nan", 1.0]}]
+    assert data["state"] == {"q": [0.1, 0.2]}

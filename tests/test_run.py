@@ -386,13 +386,15 @@ def test_memory_budget_from_the_environment_and_the_largest_n_that_fits(monkeypa
     for bad in ("", "-1GiB", "0", "12 parsecs", "GiB"):
         with pytest.raises(bd.RobocheckError, match="ROBOCHECK_MEMORY_BUDGET: expected a positive size"):
             bd.parse_bytes(bad)
-    monkeypatch.setenv("ROBOCHECK_MEMORY_BUDGET", "200MiB")
-    assert bd.memory_budget() == (200 << 20, "ROBOCHECK_MEMORY_BUDGET=200MiB")  # pytest runs without ulimit -v
+    # a run is checked one chunk of 1000 states at a time: what grows with N is what is kept of
+    # the chunks done (their digests, the rows the report shows), ~50 MiB per million states here
+    monkeypatch.setenv("ROBOCHECK_MEMORY_BUDGET", "50MiB")
+    assert bd.memory_budget() == (50 << 20, "ROBOCHECK_MEMORY_BUDGET=50MiB")  # pytest runs without ulimit -v
     with pytest.raises(bd.MemoryBudgetExceeded) as refused:
-        settings_from(["panda"], ["pinocchio"], 100_000, 0, None, 1e-8, "armature", "built")
+        settings_from(["panda"], ["pinocchio"], 1_000_000, 0, None, 1e-8, "armature", "built")
     msg = str(refused.value)
-    assert "--n: 100000 states of panda (7 joints) x 1 engine model x 11 quantities need about" in msg
-    assert "above the budget of 200 MiB (ROBOCHECK_MEMORY_BUDGET=200MiB)" in msg
+    assert "--n: 1000000 states of panda (7 joints) x 1 engine model x 11 quantities need about" in msg
+    assert "above the budget of 50 MiB (ROBOCHECK_MEMORY_BUDGET=50MiB)" in msg
     fit = int(re.search(r"at most --n (\d+) fits", msg).group(1))
     settings_from(["panda"], ["pinocchio"], fit, 0, None, 1e-8, "armature", "built")
     with pytest.raises(bd.MemoryBudgetExceeded):
@@ -404,7 +406,10 @@ def test_memory_estimates_grow_with_what_is_asked():
     from reports.crosscheck import ALL_QUANTITIES
 
     one = bd.robot_run_bytes(7, 1000, ALL_QUANTITIES, ["mujoco"], 1)
-    assert bd.robot_run_bytes(7, 2000, ALL_QUANTITIES, ["mujoco"], 1) > one
+    assert bd.robot_run_bytes(7, 500, ALL_QUANTITIES, ["mujoco"], 1) < one
+    # one chunk (1000 states) at a time: the peak of checking stops growing, what is kept does not
+    assert bd.robot_run_bytes(7, 10**6, ALL_QUANTITIES, ["mujoco"], 1) == one
+    assert bd.kept_bytes(10**6, ALL_QUANTITIES, 1) > 10 * bd.kept_bytes(10**3, ALL_QUANTITIES, 1)
     assert bd.robot_run_bytes(7, 1000, ALL_QUANTITIES, ["mujoco"], 2) > one
     assert bd.robot_run_bytes(14, 1000, ALL_QUANTITIES, ["mujoco"], 1) > one
     assert bd.robot_run_bytes(7, 1000, ("fk",), ["mujoco"], 1) < one

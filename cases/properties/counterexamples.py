@@ -48,6 +48,25 @@ def directory() -> Path:
     return Path(directory_option or counterexample_option() or os.environ.get(ENV) or DEFAULT_DIR)
 
 
+def finite(obj: Any) -> Any:
+    """``obj`` as strict JSON data: numpy scalars and arrays as numbers and lists, and every
+    non-finite float (an engine that returned NaN, an infinite error) as the string "nan",
+    "inf" or "-inf", which JSON, having no such numbers, cannot hold otherwise."""
+    if isinstance(obj, Mapping):
+        return {str(k): finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return finite(obj.tolist())
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if np.isfinite(obj) else repr(float(obj))
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
 def slug(text: str) -> str:
     """A file-name-safe version of an engine spec ("pkg.mod:Engine" -> "pkg.mod_Engine")."""
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_") or "engine"
@@ -128,6 +147,6 @@ def write_counterexample(
         **(dict(record) if record else {}),
     }
     tmp = folder / f"{stem}.json.tmp"
-    tmp.write_text(json.dumps(data, indent=2, default=float) + "\n", encoding="utf-8")
+    tmp.write_text(json.dumps(finite(data), indent=2, allow_nan=False, default=float) + "\n", encoding="utf-8")
     tmp.replace(folder / f"{stem}.json")
     return path, commands

@@ -332,7 +332,7 @@ def _is_final() -> bool:
         return True
 
 
-def run(name: str, spec: str, case: Case) -> None:
+def run(name: str, spec: str, case: Case, *, write: bool = True) -> None:
     """Check property ``name`` on engine ``spec`` for one example (a pytest test body).
 
     An engine without one of the property's quantities (NotImplementedError), or without an
@@ -340,7 +340,9 @@ def run(name: str, spec: str, case: Case) -> None:
     raises :class:`PropertyViolation`; in Hypothesis' final replay of the shrunk example the
     example is first reduced further by deleting joints
     (:func:`reduce_by_deleting_joints`), then written out as a counterexample whose
-    reproducing command ends the message.
+    reproducing command ends the message. ``write=False`` (a task of ``robocheck sweep``,
+    whose client replays and shrinks the failure itself) never reduces nor writes: the
+    message lists the failed comparisons.
     """
     prop = PROPERTIES[name]
     EXAMPLES[(name, spec)] += 1
@@ -359,7 +361,10 @@ def run(name: str, spec: str, case: Case) -> None:
     if all(c.ok for c in comparisons):
         return
     message = f"property {name} fails on engine {spec!r}"
-    if _is_final():
+    if not write:
+        message += f" for {case.robot.name} ({_joints(case.robot.n)}):\n" + "\n".join(
+            f"  {c}" for c in comparisons if not c.ok)
+    elif _is_final():
         message = _write(prop, spec, case, ctx, comparisons)
     raise PropertyViolation(message)
 

@@ -78,12 +78,14 @@ class Report:
 
     def states(self, info: RobotInfo) -> Any:
         """The run's states of a robot (refmodel.state.State, recomputed once per report from the
-        seed), None when the robot cannot be loaded."""
+        seed; for a run of many chunks a reports.chunks.RunStates, computed chunk by chunk as
+        asked), None when the robot cannot be loaded."""
         if info.label not in self._states:
-            from refmodel.sampling import sample_states
+            from reports.chunks import RunStates, n_chunks
 
-            self._states[info.label] = None if info.robot is None else sample_states(
-                info.robot, int(self.settings["n_samples"]), int(self.settings["seed"]))
+            n, seed = int(self.settings["n_samples"]), int(self.settings["seed"])
+            self._states[info.label] = None if info.robot is None else \
+                RunStates(info.robot, n, seed) if n_chunks(n) > 1 else RunStates(info.robot, n, seed).head
         return self._states[info.label]
 
     def sample_rows(self, robot: str) -> dict[tuple[str, str], pd.DataFrame]:

@@ -20,6 +20,7 @@ from adapters.registry import REFERENCE
 from refmodel.state import State
 from reports import reproduce
 from reports import tolerances as tp
+from reports.chunks import RunStates
 from reports.html.section import Section
 from reports.html.svgplot import StripRow, error_strips
 from reports.rows import split_label
@@ -50,7 +51,7 @@ class RobotSection(Section):
         return got if got is not None else self.rows.iloc[:0]
 
     @property
-    def states(self) -> State | None:
+    def states(self) -> State | RunStates | None:
         """The run's states of the robot, None when it cannot be loaded."""
         return self.report.states(self.robot)
 
@@ -180,10 +181,12 @@ class ReproduceAny(RobotSection):
 
     def context(self) -> dict[str, Any]:
         assert self.states is not None
+        # a run of many chunks: its first chunk's states
+        embedded = self.states.head if isinstance(self.states, RunStates) else self.states
         data = {"robot": self.robot.command_spec, "rotor_model": self.report.settings["rotor_model"],
                 "engines": [REFERENCE, *self.report.engines], "quantities": self.report.quantities,
-                "extra": reproduce.EXTRA, "states": reproduce.states_json(self.states)}
-        return {"data": data, "n": len(self.states)}
+                "extra": reproduce.EXTRA, "states": reproduce.states_json(embedded)}
+        return {"data": data, "n": len(embedded), "of": len(self.states)}
 
 
 class Modelling(RobotSection):
