@@ -134,11 +134,6 @@ def clear_parts(out: Path) -> None:
         (out / PARQUET_DIR).rmdir()
 
 
-def has_part(out: Path, name: str, fmt: str = "csv") -> bool:
-    """Whether part ``name`` is done: both of its files are there."""
-    return rows_path(out, name, fmt).exists() and part_stem(out, name).with_suffix(".json").exists()
-
-
 def _write_rows(rows: pd.DataFrame, path: Path, fmt: str) -> tuple[int, int]:
     """Write ``rows`` (as loaded) to ``path``; returns (bytes, CRC-32) of the file."""
     if fmt == "csv":
